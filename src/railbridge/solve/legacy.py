@@ -26,7 +26,7 @@ Each quirk below was read from the FORTRAN listing of DYTMOPN in the thesis's Ap
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -50,6 +50,19 @@ DAMP_LEADING_DIMENSION = 30
 PRINT_INTERVAL = 2
 WHEELS_PER_VEHICLE = 8
 SEGMENTS = 10
+
+#: Names of the quirks above, each of which can be switched off to measure its effect.
+QUIRKS = frozenset(
+    {
+        "coupling-fall-through",  # (a)
+        "damping-layout",  # (b)
+        "confor-loads",  # (c)
+        "initial-pitch",  # (d)
+        "step-limit",  # (e)
+        "houbolt-start",  # (f)
+        "print-interval",  # (g)
+    }
+)
 
 
 def check_supported(scenario: Scenario) -> None:
@@ -99,13 +112,25 @@ def scrambled_damping(system: System, damping: Array) -> Array:
 
 @dataclass
 class Dytmopn1990Formulation(PhysicalFormulation):
-    """The original program DYTMOPN, as listed (see the module docstring for each quirk)."""
+    """The original program DYTMOPN, as listed (see the module docstring for each quirk).
 
-    report_stride: int = PRINT_INTERVAL
+    ``quirks`` names the quirks to reproduce (all by default); one left out behaves as in the
+    physical model, which is how ``docs/errata.md`` measures the effect of each.
+    """
+
+    quirks: frozenset[str] = field(default=QUIRKS)
 
     def __post_init__(self) -> None:
+        unknown = set(self.quirks) - QUIRKS
+        if unknown:
+            raise InputError("quirks", sorted(unknown), f"names from {sorted(QUIRKS)}")
         check_supported(self.scenario)
-        self._damping = scrambled_damping(self.system, self.system.damping)
+        self.report_stride = PRINT_INTERVAL if "print-interval" in self.quirks else 1
+        self._damping = (
+            scrambled_damping(self.system, self.system.damping)
+            if "damping-layout" in self.quirks
+            else self.system.damping
+        )
         wheels = self.system.wheels
         self._pattern = np.arange(wheels.count) % WHEELS_PER_VEHICLE
         # Lever of pattern position p (FAC1, FAC2, FAC3 of card 8) in each vehicle's geometry.
@@ -115,16 +140,18 @@ class Dytmopn1990Formulation(PhysicalFormulation):
         """Steps until ``VEL·T/XL > VL/XL + 1.5`` [453-461, 511], at most 9,999 (quirk e)."""
         scenario = self.scenario
         limit = scenario.train.length + 1.5 * scenario.span.length
-        steps = int(np.floor(limit / (scenario.speed * scenario.time_step) + 1e-9))
-        return min(max(steps, 1), MAX_STEPS)
+        steps = max(int(np.floor(limit / (scenario.speed * scenario.time_step) + 1e-9)), 1)
+        return min(steps, MAX_STEPS) if "step-limit" in self.quirks else steps
 
     def damping(self, matrices: StepMatrices) -> Array:
         """The constant, scrambled damping matrix (quirk b); the program had no wheel dampers
         in the coupled matrices."""
         return self._damping
 
-    def coupling(self, where: Contact) -> Array:
+    def coupling(self, where: Contact) -> Array | None:
         """Span-vehicle stiffness coupling with the fall-through of quirk (a)."""
+        if "coupling-fall-through" not in self.quirks:
+            return None
         system = self.system
         wheels = system.wheels
         vehicles = system.vehicle_count
@@ -151,6 +178,8 @@ class Dytmopn1990Formulation(PhysicalFormulation):
         accelerations start at zero (``AAO = FR/XMASS`` with ``FR = 0`` [409-415])."""
         state = super().initial_state()
         s = self.system.span_dofs
+        if "initial-pitch" not in self.quirks:
+            return state
         for index in range(self.system.vehicle_count):
             state.displacement[s + 3 * index + 1] -= LISTING_INITIAL_PITCH[index]
         return state
@@ -168,7 +197,8 @@ class Dytmopn1990Formulation(PhysicalFormulation):
         if spec.method == "newmark":
             return NewmarkBeta(dt, spec.beta, spec.gamma)
         if spec.method == "houbolt":
-            return Houbolt(dt, starting="dytmopn-1990")
+            start = "dytmopn-1990" if "houbolt-start" in self.quirks else "taylor"
+            return Houbolt(dt, starting=start)
         return WilsonTheta(dt, spec.theta)
 
     def midspan_loads(
@@ -178,6 +208,8 @@ class Dytmopn1990Formulation(PhysicalFormulation):
 
         NaN when no wheel is on that segment (the program printed nothing then).
         """
+        if "confor-loads" not in self.quirks:
+            return super().midspan_loads(where, positions, state, loads)
         system = self.system
         span = system.span
         wheels = system.wheels

@@ -139,7 +139,12 @@ def simulate(scenario: Scenario, progress: Progress | None = None) -> Response:
 
     ``progress``, if given, is called with the fraction done (0 to 1) every few hundred steps.
     """
-    form = formulation_for(scenario)
+    return run_formulation(formulation_for(scenario), progress)
+
+
+def run_formulation(form: Formulation, progress: Progress | None = None) -> Response:
+    """The time loop of :func:`simulate` for a given formulation."""
+    scenario = form.scenario
     system = form.system
     wheels = system.wheels
     s = system.span_dofs

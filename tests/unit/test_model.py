@@ -1,0 +1,75 @@
+"""Model construction, train geometry and input validation."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from railbridge.assembly.wheels import wheel_table
+from railbridge.errors import InputError
+from railbridge.model import Train, Vehicle, series_stiffness
+
+INCH = 0.0254
+
+
+def test_series_springs_eq_4_1() -> None:
+    # k = 1 / (1/kp + 1/ks): two equal springs in series halve the stiffness.
+    assert series_stiffness(2000.0, 2000.0) == pytest.approx(1000.0)
+    assert series_stiffness(1.0, 3.0) == pytest.approx(0.75)
+
+
+def test_four_axle_layout(train2: Train) -> None:
+    loco = train2.vehicles[0]
+    # Section 4.2.2: outer axles at lt + lw = 258 in, inner at lt - lw = 150 in.
+    np.testing.assert_allclose(np.array(loco.axle_offsets) / INCH, [258, 150, -150, -258])
+    assert loco.wheelbase / INCH == pytest.approx(516.0)
+
+
+def test_axle_distances_eq_4_29_4_30(train2: Train) -> None:
+    # Eq. 4.29-4.30 with Table 4.2 (card values): the first axle of car r is behind the train's
+    # first axle by the sum of the wheelbases 2(lt + lw) and gaps lv ahead of it.
+    firsts = train2.first_axle_distances() / INCH
+    np.testing.assert_allclose(firsts, [0.0, 516 + 138.25, 516 + 138.25 + 448.5 + 82.5,
+                                        516 + 138.25 + 448.5 + 82.5 + 448.5 + 118.5])
+    wheels = wheel_table(train2)
+    assert wheels.count == 32
+    # Wheels come in pairs on one axle, rail 1 first (odd wheels of the listing).
+    np.testing.assert_array_equal(wheels.rail[:4], [1, 2, 1, 2])
+    np.testing.assert_allclose(wheels.distance[:8] / INCH, [0, 0, 108, 108, 408, 408, 516, 516])
+
+
+def test_static_wheel_loads_match_scale_weights(train2: Train) -> None:
+    # Table 3.1: locomotive CN 5608 weighed 252,760 lb. 8 (Ms + Mu) g with the card's 70.72:
+    # 8 * 81.77 * 386.4 = 252,765 lb, within the 0.01 lb-s^2/in rounding of the masses (0.01 %).
+    wheels = wheel_table(train2)
+    g = 386.4 * INCH
+    loco_lb = wheels.static_loads(g)[wheels.vehicle == 0].sum() / 4.4482216152605
+    assert loco_lb == pytest.approx(252_760, rel=1e-4)
+
+
+def test_leading_vehicles(train2: Train) -> None:
+    two = train2.leading(2)
+    assert len(two.vehicles) == 2 and len(two.gaps) == 1
+    with pytest.raises(InputError, match="vehicles"):
+        train2.leading(5)
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("body_mass", -1.0), ("wheel_stiffness", 0.0), ("unsprung_mass_per_wheel", float("nan")),
+     ("wheel_damping", -3.0)],
+)
+def test_bad_vehicle_values_name_the_field(train2: Train, field: str, value: float) -> None:
+    with pytest.raises(InputError) as raised:
+        replace(train2.vehicles[0], **{field: value})
+    assert raised.value.field == field
+    assert "\n" not in str(raised.value)
+
+
+def test_axles_must_run_front_to_rear() -> None:
+    with pytest.raises(InputError, match="axle_offsets"):
+        Vehicle(name="x", body_mass=1, pitch_inertia=1, roll_inertia=1, axle_offsets=(1, 2),
+                contact_half_gauge=1, wheel_stiffness=1, sprung_mass_per_wheel=1,
+                unsprung_mass_per_wheel=1)
