@@ -8,8 +8,16 @@ import pytest
 from railbridge.solve.integrators import Houbolt, NewmarkBeta, State, WilsonTheta
 
 
-def run(rule: object, omega: float, zeta: float, force: float, dt: float, steps: int,
-        u0: float = 0.0, v0: float = 0.0) -> np.ndarray:
+def run(
+    rule: object,
+    omega: float,
+    zeta: float,
+    force: float,
+    dt: float,
+    steps: int,
+    u0: float = 0.0,
+    v0: float = 0.0,
+) -> np.ndarray:
     mass = np.array([[1.0]])
     damping = np.array([[2.0 * zeta * omega]])
     stiffness = np.array([[omega**2]])
@@ -28,8 +36,9 @@ def exact_step_response(omega: float, zeta: float, force: float, t: np.ndarray) 
     """Damped SDOF from rest under a suddenly applied constant force (closed form)."""
     wd = omega * np.sqrt(1 - zeta**2)
     static = force / omega**2
-    return static * (1 - np.exp(-zeta * omega * t) * (np.cos(wd * t) + zeta * omega / wd *
-                                                       np.sin(wd * t)))
+    return static * (
+        1 - np.exp(-zeta * omega * t) * (np.cos(wd * t) + zeta * omega / wd * np.sin(wd * t))
+    )
 
 
 def test_average_acceleration_is_the_trapezoidal_rule_exactly() -> None:
@@ -65,7 +74,7 @@ def test_houbolt_and_wilson_damp_what_newmark_keeps() -> None:
     # Fig. 9.3: amplitude decay of several percent per cycle at Δt/T ≈ 0.08).
     omega = 1.0
     dt = 0.5
-    steps = int(round(10 * 2 * np.pi / dt))
+    steps = round(10 * 2 * np.pi / dt)
     newmark = run(NewmarkBeta(dt), omega, 0.0, 0.0, dt, steps, u0=1.0)
     houbolt = run(Houbolt(dt), omega, 0.0, 0.0, dt, steps, u0=1.0)
     wilson = run(WilsonTheta(dt), omega, 0.0, 0.0, dt, steps, u0=1.0)

@@ -31,8 +31,15 @@ def test_axle_distances_eq_4_29_4_30(train2: Train) -> None:
     # Eq. 4.29-4.30 with Table 4.2 (card values): the first axle of car r is behind the train's
     # first axle by the sum of the wheelbases 2(lt + lw) and gaps lv ahead of it.
     firsts = train2.first_axle_distances() / INCH
-    np.testing.assert_allclose(firsts, [0.0, 516 + 138.25, 516 + 138.25 + 448.5 + 82.5,
-                                        516 + 138.25 + 448.5 + 82.5 + 448.5 + 118.5])
+    np.testing.assert_allclose(
+        firsts,
+        [
+            0.0,
+            516 + 138.25,
+            516 + 138.25 + 448.5 + 82.5,
+            516 + 138.25 + 448.5 + 82.5 + 448.5 + 118.5,
+        ],
+    )
     wheels = wheel_table(train2)
     assert wheels.count == 32
     # Wheels come in pairs on one axle, rail 1 first (odd wheels of the listing).
@@ -58,8 +65,12 @@ def test_leading_vehicles(train2: Train) -> None:
 
 @pytest.mark.parametrize(
     ("field", "value"),
-    [("body_mass", -1.0), ("wheel_stiffness", 0.0), ("unsprung_mass_per_wheel", float("nan")),
-     ("wheel_damping", -3.0)],
+    [
+        ("body_mass", -1.0),
+        ("wheel_stiffness", 0.0),
+        ("unsprung_mass_per_wheel", float("nan")),
+        ("wheel_damping", -3.0),
+    ],
 )
 def test_bad_vehicle_values_name_the_field(train2: Train, field: str, value: float) -> None:
     with pytest.raises(InputError) as raised:
@@ -70,6 +81,14 @@ def test_bad_vehicle_values_name_the_field(train2: Train, field: str, value: flo
 
 def test_axles_must_run_front_to_rear() -> None:
     with pytest.raises(InputError, match="axle_offsets"):
-        Vehicle(name="x", body_mass=1, pitch_inertia=1, roll_inertia=1, axle_offsets=(1, 2),
-                contact_half_gauge=1, wheel_stiffness=1, sprung_mass_per_wheel=1,
-                unsprung_mass_per_wheel=1)
+        Vehicle(
+            name="x",
+            body_mass=1,
+            pitch_inertia=1,
+            roll_inertia=1,
+            axle_offsets=(1, 2),
+            contact_half_gauge=1,
+            wheel_stiffness=1,
+            sprung_mass_per_wheel=1,
+            unsprung_mass_per_wheel=1,
+        )

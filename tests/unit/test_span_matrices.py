@@ -34,8 +34,9 @@ def test_flexibility_matches_closed_form(open_deck: Span) -> None:
     ls = open_deck.segment_length
     for i in range(open_deck.nodes_per_chord):
         for j in range(open_deck.nodes_per_chord):
-            expected = beam_deflection((i + 1) * ls, (j + 1) * ls, open_deck.length,
-                                       open_deck.flexural_rigidity)
+            expected = beam_deflection(
+                (i + 1) * ls, (j + 1) * ls, open_deck.length, open_deck.flexural_rigidity
+            )
             assert flexibility[i, j] == pytest.approx(expected, rel=1e-12)
 
 

@@ -28,14 +28,15 @@ def chord_flexibility(span: Span) -> NDArray[np.float64]:
     j = index[None, :]
     low = np.minimum(i, j)
     high = np.maximum(i, j)
-    return scale * (ns - high) * low * (2.0 * ns * high - (low**2 + high**2))
+    flexibility = scale * (ns - high) * low * (2.0 * ns * high - (low**2 + high**2))
+    return np.asarray(flexibility, dtype=float)
 
 
 def chord_stiffness(span: Span) -> NDArray[np.float64]:
     """Stiffness matrix of one chord: the inverse of its flexibility matrix (Section 4.3.2.2)."""
     flexibility = chord_flexibility(span)
-    stiffness = scipy.linalg.inv(flexibility)
-    return 0.5 * (stiffness + stiffness.T)
+    stiffness = np.asarray(scipy.linalg.inv(flexibility), dtype=float)
+    return np.asarray(0.5 * (stiffness + stiffness.T), dtype=float)
 
 
 def node_mass(span: Span, gravity: float) -> float:

@@ -93,9 +93,9 @@ class System:
         return first[:, None] + np.arange(3)[None, :]
 
 
-def vehicle_blocks(vehicle: Vehicle, levers: NDArray[np.float64]) -> tuple[
-    NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]
-]:
+def vehicle_blocks(
+    vehicle: Vehicle, levers: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Mass, stiffness and damping of one body on rigid track (Eq. 4.3 with damping)."""
     mass = np.array([vehicle.body_mass, vehicle.pitch_inertia, vehicle.roll_inertia])
     outer = levers.T @ levers

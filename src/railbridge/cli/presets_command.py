@@ -23,8 +23,12 @@ def handle(arguments: argparse.Namespace) -> int:
         print(
             json.dumps(
                 [
-                    {"name": p.name, "kind": p.kind, "description": p.description,
-                     "source": p.source}
+                    {
+                        "name": p.name,
+                        "kind": p.kind,
+                        "description": p.description,
+                        "source": p.source,
+                    }
                     for p in presets
                 ],
                 indent=2,

@@ -21,7 +21,7 @@ def register(commands: Any) -> None:
         description="Rerun the thesis's Chapter 4 parameter studies in both fidelity levels "
         "and print each value beside the thesis's (units: kips, mm, g).",
     )
-    parser.add_argument("--json", action="store_true", help="print {\"rows\": [...]} as JSON")
+    parser.add_argument("--json", action="store_true", help='print {"rows": [...]} as JSON')
     parser.add_argument("--out", metavar="DIR", help="write CSV tables and figures to DIR")
     parser.add_argument(
         "--tables", nargs="+", metavar="ID", help="only these tables, e.g. --tables 4.3 4.8"
@@ -53,7 +53,8 @@ def format_rows(rows: list[Row]) -> str:
             )
         lines.append(
             f"  {row.case[:30]:30s} {row.quantity[:31]:31s} {row.column:10s} {row.unit:4s}"
-            f" {row.thesis:8.2f} {row.dytmopn_1990:8.2f} {_difference(row.dytmopn_1990, row.thesis)}"
+            f" {row.thesis:8.2f} {row.dytmopn_1990:8.2f}"
+            f" {_difference(row.dytmopn_1990, row.thesis)}"
             f" {row.physical:8.2f} {_difference(row.physical, row.thesis)}"
         )
     return "\n".join(lines)
@@ -63,8 +64,7 @@ def write_outputs(rows: list[Row], folder: Path) -> list[Path]:
     """CSV per table and the figures of Figures 4.10-4.13 (both fidelity levels)."""
     folder.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
-    tables = sorted({row.table for row in rows}, key=lambda t: [rows.index(r) for r in rows
-                                                                 if r.table == t][0])
+    tables = list(dict.fromkeys(row.table for row in rows))
     for table in tables:
         path = folder / f"table-{table}.csv"
         with path.open("w", newline="", encoding="utf-8") as stream:
@@ -81,8 +81,12 @@ def write_outputs(rows: list[Row], folder: Path) -> list[Path]:
 
 
 def _progress(done: int, total: int) -> None:
-    print(f"\rreproduce: {done}/{total} runs", end="" if done < total else "\n",
-          file=sys.stderr, flush=True)
+    print(
+        f"\rreproduce: {done}/{total} runs",
+        end="" if done < total else "\n",
+        file=sys.stderr,
+        flush=True,
+    )
 
 
 def handle(arguments: argparse.Namespace) -> int:

@@ -35,7 +35,7 @@ def register(commands: Any) -> None:
     parser.add_argument("--segments", type=int, help="segments per chord")
     parser.add_argument("--initial-bounce", help='initial bounce of every vehicle, e.g. "1 in"')
     parser.add_argument("--fidelity", choices=("physical", "dytmopn-1990"))
-    parser.add_argument("--gravity", help='gravity with a unit (default 9.80665 m/s^2)')
+    parser.add_argument("--gravity", help="gravity with a unit (default 9.80665 m/s^2)")
     parser.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     parser.add_argument("--plot", metavar="FILE.png", help="plot midspan histories to FILE")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -44,9 +44,7 @@ def register(commands: Any) -> None:
 
 def scenario_from_arguments(arguments: argparse.Namespace) -> Scenario:
     """The scenario file (if any) with the command-line options applied on top."""
-    document: dict[str, Any] = (
-        read_scenario_file(arguments.scenario) if arguments.scenario else {}
-    )
+    document: dict[str, Any] = read_scenario_file(arguments.scenario) if arguments.scenario else {}
     bridge = dict(document.get("bridge", {}))
     train = dict(document.get("train", {}))
     run = dict(document.get("run", {}))
@@ -86,8 +84,12 @@ def scenario_from_arguments(arguments: argparse.Namespace) -> Scenario:
 
 
 def _progress(fraction: float) -> None:
-    print(f"\rrunning: {100 * fraction:5.1f} %", end="" if fraction < 1 else "\n",
-          file=sys.stderr, flush=True)
+    print(
+        f"\rrunning: {100 * fraction:5.1f} %",
+        end="" if fraction < 1 else "\n",
+        file=sys.stderr,
+        flush=True,
+    )
 
 
 def handle(arguments: argparse.Namespace) -> int:

@@ -167,7 +167,9 @@ def train_from_table(table: Mapping[str, Any], where: str = "train") -> Train:
                 raise InputError(f"{here}.gap", entry["gap"], "0 or nothing for the first vehicle")
             vehicles.append(vehicle)
     try:
-        return Train(name=str(table.get("name", "train")), vehicles=tuple(vehicles), gaps=tuple(gaps))
+        return Train(
+            name=str(table.get("name", "train")), vehicles=tuple(vehicles), gaps=tuple(gaps)
+        )
     except InputError as error:
         raise error.within(where) from None
 

@@ -138,8 +138,11 @@ def _state(table: Any, where: str) -> VehicleState:
     for key in table:
         if key not in STATE_FIELDS:
             raise InputError(f"{where}.{key}", table[key], f"one of {', '.join(STATE_FIELDS)}")
-    values = {key: to_si(f"{where}.{key}", table[key], dim) for key, dim in STATE_FIELDS.items()
-              if key in table}
+    values = {
+        key: to_si(f"{where}.{key}", table[key], dim)
+        for key, dim in STATE_FIELDS.items()
+        if key in table
+    }
     return VehicleState(**values)
 
 
@@ -169,8 +172,10 @@ def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
         integrator = Integrator(**spec)
     except InputError as error:
         raise error.within("run") from None
-    gravity = to_si("run.gravity", run["gravity"], "acceleration") if "gravity" in run else (
-        STANDARD_GRAVITY
+    gravity = (
+        to_si("run.gravity", run["gravity"], "acceleration")
+        if "gravity" in run
+        else (STANDARD_GRAVITY)
     )
     run_out = _number("run.run_out", run["run_out"]) if "run_out" in run else 0.5
 

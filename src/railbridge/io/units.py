@@ -53,7 +53,7 @@ EXAMPLES: dict[str, str] = {
 
 
 @lru_cache(maxsize=1)
-def registry() -> pint.UnitRegistry:
+def registry() -> pint.UnitRegistry:  # type: ignore[type-arg]
     """The one unit registry railbridge uses."""
     return pint.UnitRegistry()
 
@@ -74,7 +74,7 @@ def to_si(field: str, value: Any, dimension: str) -> float:
         raise InputError(field, value, f"a quantity with a unit, such as {example}")
     ureg = registry()
     try:
-        quantity = ureg.Quantity(value)
+        quantity: Any = ureg.Quantity(value)
     except Exception as error:  # pint raises several kinds of parse errors
         raise InputError(field, value, f"a quantity with a unit, such as {example}") from error
     if not isinstance(quantity, pint.Quantity):

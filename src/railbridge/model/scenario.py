@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -166,5 +167,5 @@ class Scenario:
 
     @property
     def step_count(self) -> int:
-        """Number of time steps of the run."""
-        return max(1, int(round(self.duration / self.time_step)))
+        """Number of time steps of the run (the last one ends at or before :attr:`duration`)."""
+        return max(1, math.floor(self.duration / self.time_step + 1e-9))

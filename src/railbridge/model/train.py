@@ -50,8 +50,10 @@ class Train:
 
     def leading(self, count: int) -> Train:
         """The first ``count`` vehicles of this train (the consists of thesis Table 4.4)."""
-        if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= len(
-            self.vehicles
+        if (
+            isinstance(count, bool)
+            or not isinstance(count, int)
+            or not 1 <= count <= len(self.vehicles)
         ):
             raise InputError("vehicles", count, f"a whole number from 1 to {len(self.vehicles)}")
         return Train(

@@ -64,13 +64,13 @@ def summarize(response: Response) -> Summary:
     static_max = static.max(axis=0)
     loads = response.midspan_wheel_load
     load_max = np.array(
-        [np.nanmax(loads[:, rail]) if np.any(np.isfinite(loads[:, rail])) else np.nan
-         for rail in (0, 1)]
+        [
+            np.nanmax(loads[:, rail]) if np.any(np.isfinite(loads[:, rail])) else np.nan
+            for rail in (0, 1)
+        ]
     )
     static_loads = response.wheels.static_loads(response.scenario.gravity)
-    static_wheel = np.array(
-        [static_loads[response.wheels.rail == rail].max() for rail in (1, 2)]
-    )
+    static_wheel = np.array([static_loads[response.wheels.rail == rail].max() for rail in (1, 2)])
     with np.errstate(divide="ignore", invalid="ignore"):
         ddf = dynamic_max / static_max
     return Summary(

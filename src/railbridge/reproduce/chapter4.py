@@ -78,8 +78,14 @@ class CaseSpec:
 
     def key(self) -> tuple[Any, ...]:
         """Cases with equal keys are the same run."""
-        return (self.bridge, self.speed, self.vehicles, self.low_spot, self.damping_ratio,
-                self.integrator)
+        return (
+            self.bridge,
+            self.speed,
+            self.vehicles,
+            self.low_spot,
+            self.damping_ratio,
+            self.integrator,
+        )
 
 
 @dataclass(frozen=True)

@@ -113,7 +113,7 @@ class Response:
         return pd.DataFrame(columns)
 
     def save(self, path: str | Path) -> None:
-        """Write the histories to a compressed ``.npz`` file (read back with :meth:`load_arrays`)."""
+        """Write the histories to a compressed ``.npz`` file (see :meth:`load_arrays`)."""
         np.savez_compressed(
             Path(path),
             time=self.time,

@@ -48,7 +48,9 @@ class NewmarkBeta:
     def start(self, state: State, load: Array) -> None:
         """Nothing to remember: Newmark's rule is a one-step method."""
 
-    def step(self, state: State, mass: Array, damping: Array, stiffness: Array, load: Array) -> State:
+    def step(
+        self, state: State, mass: Array, damping: Array, stiffness: Array, load: Array
+    ) -> State:
         """Advance ``state`` by one step, with equilibrium at the end of the step."""
         dt, beta, gamma = self.time_step, self.beta, self.gamma
         a0 = 1.0 / (beta * dt * dt)
@@ -88,12 +90,18 @@ class Houbolt:
         dt = self.time_step
         u, v, a = state.displacement, state.velocity, state.acceleration
         if self.starting == "taylor":
-            self._history = [u.copy(), u - dt * v + 0.5 * dt * dt * a, u - 2 * dt * v + 2 * dt * dt * a]
+            self._history = [
+                u.copy(),
+                u - dt * v + 0.5 * dt * dt * a,
+                u - 2 * dt * v + 2 * dt * dt * a,
+            ]
         else:
             back = u - dt * v + 0.5 * dt * dt * a
             self._history = [back + 2.0 * dt * v, u.copy(), back]
 
-    def step(self, state: State, mass: Array, damping: Array, stiffness: Array, load: Array) -> State:
+    def step(
+        self, state: State, mass: Array, damping: Array, stiffness: Array, load: Array
+    ) -> State:
         """Advance one step from the stored history."""
         dt = self.time_step
         un, un1, un2 = self._history
@@ -126,7 +134,9 @@ class WilsonTheta:
         """Remember the initial load, needed to extrapolate to ``t + θΔt``."""
         self._previous_load = load.copy()
 
-    def step(self, state: State, mass: Array, damping: Array, stiffness: Array, load: Array) -> State:
+    def step(
+        self, state: State, mass: Array, damping: Array, stiffness: Array, load: Array
+    ) -> State:
         """Advance one step."""
         dt, theta = self.time_step, self.theta
         tau = theta * dt
@@ -139,7 +149,9 @@ class WilsonTheta:
             + damping @ (3.0 / tau * u + 2.0 * v + 0.5 * tau * a)
         )
         u_tau = _solve(effective, rhs)
-        a_next = 6.0 / (theta * tau**2) * (u_tau - u) - 6.0 / (theta * tau) * v + (1.0 - 3.0 / theta) * a
+        a_next = (
+            6.0 / (theta * tau**2) * (u_tau - u) - 6.0 / (theta * tau) * v + (1.0 - 3.0 / theta) * a
+        )
         v_next = v + 0.5 * dt * (a_next + a)
         u_next = u + dt * v + dt * dt / 6.0 * (a_next + 2.0 * a)
         self._previous_load = load.copy()

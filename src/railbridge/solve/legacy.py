@@ -197,13 +197,12 @@ class Dytmopn1990Formulation(PhysicalFormulation):
         if spec.method == "newmark":
             return NewmarkBeta(dt, spec.beta, spec.gamma)
         if spec.method == "houbolt":
-            start = "dytmopn-1990" if "houbolt-start" in self.quirks else "taylor"
-            return Houbolt(dt, starting=start)
+            if "houbolt-start" in self.quirks:
+                return Houbolt(dt, starting="dytmopn-1990")
+            return Houbolt(dt, starting="taylor")
         return WilsonTheta(dt, spec.theta)
 
-    def midspan_loads(
-        self, where: Contact, positions: Array, state: State, loads: Array
-    ) -> Array:
+    def midspan_loads(self, where: Contact, positions: Array, state: State, loads: Array) -> Array:
         """``FF(I)`` and ``FF(N+I)`` of CONFOR for the segment left of midspan (quirk c).
 
         NaN when no wheel is on that segment (the program printed nothing then).
@@ -216,9 +215,7 @@ class Dytmopn1990Formulation(PhysicalFormulation):
         n = span.nodes_per_chord
         segment = span.segments // 2  # I = 5 for ten segments
         ls = span.segment_length
-        inside = np.flatnonzero(
-            (positions >= (segment - 1) * ls) & (positions <= segment * ls)
-        )
+        inside = np.flatnonzero((positions >= (segment - 1) * ls) & (positions <= segment * ls))
         if inside.size == 0:
             return np.full(2, np.nan)
         wheel = int(inside[-1])  # the last wheel of the loop over JJM wins
@@ -238,7 +235,9 @@ class Dytmopn1990Formulation(PhysicalFormulation):
         bounce, pitch, roll = u[body : body + 3]
         weight = (wheels.sprung_mass[wheel] + mu) * system.gravity
         # BB(I) with FAC1*XLB for the pitch lever and the listing's signs of pitch and roll.
-        body_term = k * (bounce - wheels.truck_offset[wheel] * pitch - wheels.lever[wheel, 2] * roll)
+        body_term = k * (
+            bounce - wheels.truck_offset[wheel] * pitch - wheels.lever[wheel, 2] * roll
+        )
         near = -k * (c11 * u[i1] + c10 * u[i0] + c13 * u[l1] + c12 * u[l0])
         near -= mu * (c11 * acc[i1] + c10 * acc[i0] + c13 * acc[l1] + c12 * acc[l0])
         far = -k * (c11 * u[l1] + c10 * u[l0] + c13 * u[i1] + c12 * u[i0])

@@ -50,7 +50,7 @@ def wheel_loads(system: System, where: Contact, state: State) -> Array:
     loads = wheels.static_loads(system.gravity) + wheels.stiffness * compression
     loads += wheels.damping * rate
     loads[on] -= wheels.unsprung_mass[on] * (where.interpolation.T @ state.acceleration[:s])
-    return loads
+    return np.asarray(loads, dtype=float)
 
 
 @dataclass
@@ -108,9 +108,7 @@ class PhysicalFormulation:
             return Houbolt(dt, starting="taylor")
         return WilsonTheta(dt, spec.theta)
 
-    def midspan_loads(
-        self, where: Contact, positions: Array, state: State, loads: Array
-    ) -> Array:
+    def midspan_loads(self, where: Contact, positions: Array, state: State, loads: Array) -> Array:
         """Per rail, the largest load of a wheel on a segment next to midspan (NaN if none)."""
         near = midspan_segment_mask(self.system.span, positions)
         out = np.full(2, np.nan)
@@ -153,7 +151,7 @@ def run_formulation(form: Formulation, progress: Progress | None = None) -> Resp
     dt = scenario.time_step
     speed = scenario.speed
 
-    time = np.arange(steps + 1) * dt
+    time = np.arange(steps + 1, dtype=float) * dt
     z = np.empty((steps + 1, system.dofs))
     zdot = np.empty_like(z)
     zddot = np.empty_like(z)

@@ -1,0 +1,138 @@
+"""The command line, called through main([...])."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from railbridge.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_presets_lists_the_four_thesis_presets(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["presets"]) == 0
+    out = capsys.readouterr().out
+    for name in (
+        "uppal1990-test-train-1",
+        "uppal1990-test-train-2",
+        "uppal1990-ballast-deck-s3",
+        "uppal1990-open-deck-s2",
+    ):
+        assert name in out
+
+
+def test_run_json_has_the_summary_keys(capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(
+        [
+            "run",
+            "--bridge",
+            "uppal1990-open-deck-s2",
+            "--train",
+            "uppal1990-test-train-2",
+            "--speed",
+            "50 mph",
+            "--json",
+        ]
+    )
+    assert code == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in (
+        "midspan_displacement_max_m",
+        "midspan_static_displacement_max_m",
+        "midspan_acceleration_max_m_s2",
+        "midspan_acceleration_min_m_s2",
+        "midspan_wheel_load_max_n",
+        "dynamic_displacement_factor",
+        "dynamic_load_factor",
+    ):
+        assert len(data[key]) == 2
+    # Eq. 4.10 for the card values (10 lumped segments): f1 = 28.72 Hz for one chord.
+    assert data["fundamental_frequency_hz"] == pytest.approx(28.72, abs=0.01)
+    assert 1.0 < data["dynamic_displacement_factor"][0] < 1.3
+
+
+def test_run_legacy_options(capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(
+        [
+            "run",
+            "--speed",
+            "50 mph",
+            "--vehicles",
+            "1",
+            "--fidelity",
+            "dytmopn-1990",
+            "--gravity",
+            "386.4 in/s^2",
+            "--json",
+        ]
+    )
+    assert code == 0
+    data = json.loads(capsys.readouterr().out)
+    # Table 4.4 (i), locomotive alone at 50 mph: 4.04 / 4.05 mm.
+    assert data["midspan_displacement_max_m"][0] * 1000 == pytest.approx(4.04, rel=0.01)
+
+
+def test_run_example_scenario_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    plot = tmp_path / "run.png"
+    code = main(["run", str(ROOT / "examples" / "open-deck-50mph.toml"), "--plot", str(plot)])
+    assert code == 0
+    assert "max displacement" in capsys.readouterr().out
+    assert plot.stat().st_size > 1000
+
+
+@pytest.mark.parametrize(
+    ("arguments", "field"),
+    [
+        (["run", "--speed", "0 mph"], "run.speed"),
+        (["run", "--speed", "50 kg"], "run.speed"),
+        (["run", "--speed", "50"], "run.speed"),
+        (["run", "--speed", "50 mph", "--bridge", "no-such-span"], "bridge"),
+        (
+            ["run", "--speed", "50 mph", "--segments", "40", "--fidelity", "dytmopn-1990"],
+            "span.segments",
+        ),
+        (["run", "--speed", "50 mph", "--vehicles", "9"], "train.vehicles"),
+        (["run", "--speed", "50 mph", "--damping", "-0.1"], "bridge.damping_ratio"),
+    ],
+)
+def test_bad_input_is_one_line_naming_the_field(
+    capsys: pytest.CaptureFixture[str], arguments: list[str], field: str
+) -> None:
+    assert main(arguments) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert field in err
+    assert "Traceback" not in err
+
+
+def test_reproduce_json_rows(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    assert (
+        main(["reproduce", "--tables", "4.8", "--json", "--workers", "1", "--out", str(tmp_path)])
+        == 0
+    )
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    assert {row["table"] for row in rows} == {"4.8"}
+    assert set(rows[0]) == {
+        "table",
+        "case",
+        "column",
+        "quantity",
+        "unit",
+        "thesis",
+        "dytmopn_1990",
+        "physical",
+    }
+    newmark = next(
+        r
+        for r in rows
+        if r["case"] == "Newmark beta"
+        and r["column"] == "left rail"
+        and r["quantity"] == "maximum midspan displacement"
+    )
+    # Table 4.8 (b): 5.20 mm for the left rail with Newmark's method.
+    assert newmark["dytmopn_1990"] == pytest.approx(5.20, rel=0.01)
+    assert (tmp_path / "table-4.8.csv").exists()
+    assert len(list(tmp_path.glob("*.png"))) == 4
