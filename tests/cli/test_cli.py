@@ -136,3 +136,19 @@ def test_reproduce_json_rows(capsys: pytest.CaptureFixture[str], tmp_path: Path)
     assert newmark["dytmopn_1990"] == pytest.approx(5.20, rel=0.01)
     assert (tmp_path / "table-4.8.csv").exists()
     assert len(list(tmp_path.glob("*.png"))) == 4
+
+
+def test_twelve_vehicles_forty_segments_with_suspension_damping(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    example = ROOT / "examples" / "twelve-vehicle-train-40-segments.toml"
+    assert main(["run", str(example), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["steps"] > 9000
+    # 40 lumped segments: f1 within 0.1 % of beam theory (see test_span_matrices) and above
+    # the 10-segment value of 28.72 Hz.
+    assert 28.72 < data["fundamental_frequency_hz"] < 29.0
+    # The run must be dynamic but sane (DDF and DLF between 1 and 1.5; with the undamped
+    # average-acceleration rule this case diverges, see the example's comment).
+    for key in ("dynamic_displacement_factor", "dynamic_load_factor"):
+        assert all(1.0 < value < 1.5 for value in data[key]), (key, data[key])

@@ -163,7 +163,7 @@ def train_from_table(table: Mapping[str, Any], where: str = "train") -> Train:
                 if gap is None:
                     raise InputError(f"{here}.gap", "(missing)", "the gap to the vehicle ahead")
                 gaps.append(gap)
-            elif copy == 0 and gap not in (None, 0.0):
+            elif count == 1 and gap not in (None, 0.0):
                 raise InputError(f"{here}.gap", entry["gap"], "0 or nothing for the first vehicle")
             vehicles.append(vehicle)
     try:
