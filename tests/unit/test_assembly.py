@@ -61,9 +61,9 @@ def test_step_matrices_are_symmetric_and_load_the_span_with_the_wheel_weights(
         on = where.wheels
         # Section 4.4.4.3 item 1: the nodal loads add up to the weights of the wheels on the
         # span less what the supports take directly (weights at support nodes are dropped).
-        carried = np.sum(where.interpolation, axis=0) * system.wheels.static_loads(
-            scenario.gravity
-        )[on]
+        carried = (
+            np.sum(where.interpolation, axis=0) * system.wheels.static_loads(scenario.gravity)[on]
+        )
         assert matrices.load.sum() == pytest.approx(carried.sum(), rel=1e-12)
 
 

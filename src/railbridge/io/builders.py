@@ -61,6 +61,13 @@ def _path(where: str, key: str) -> str:
     return f"{where}.{key}" if where else key
 
 
+def _located(error: InputError, table: Mapping[str, Any], where: str) -> InputError:
+    """``error`` from a model class, re-addressed to ``where`` with the value as written."""
+    base = error.field.split("[")[0].split(".")[0]
+    value = table.get(base, error.value) if base == error.field else error.value
+    return InputError(_path(where, error.field), value, error.allowed)
+
+
 def vehicle_from_table(table: Mapping[str, Any], where: str) -> Vehicle:
     """A :class:`Vehicle` from a table of quantities.
 
@@ -102,7 +109,7 @@ def vehicle_from_table(table: Mapping[str, Any], where: str) -> Vehicle:
         try:
             values["wheel_stiffness"] = series_stiffness(primary, secondary)
         except InputError as error:
-            raise error.within(where) from None
+            raise _located(error, table, where) from None
     if "wheel_damping" in table:
         values["wheel_damping"] = to_si(
             _path(where, "wheel_damping"), table["wheel_damping"], "damping"
@@ -134,7 +141,7 @@ def vehicle_from_table(table: Mapping[str, Any], where: str) -> Vehicle:
     except InputError as error:
         if error.field.startswith(where):
             raise
-        raise error.within(where) from None
+        raise _located(error, table, where) from None
 
 
 def train_from_table(table: Mapping[str, Any], where: str = "train") -> Train:
@@ -210,4 +217,4 @@ def span_from_table(table: Mapping[str, Any], where: str = "bridge") -> Span:
             **values,
         )
     except InputError as error:
-        raise error.within(where) from None
+        raise _located(error, table, where) from None

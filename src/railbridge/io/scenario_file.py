@@ -208,10 +208,10 @@ def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
             run_out=run_out,
         )
     except InputError as error:
-        prefix = "initial" if error.field.startswith("initial") else "run"
         if error.field.startswith("initial"):
             raise
-        raise error.within(prefix) from None
+        raw = run.get(error.field, error.value)
+        raise InputError(f"run.{error.field}", raw, error.allowed) from None
 
 
 def load_scenario(path: str | Path) -> Scenario:
