@@ -165,7 +165,7 @@ def train_from_table(table: Mapping[str, Any], where: str = "train") -> Train:
         gap = None
         if "gap" in entry:
             gap = to_si(f"{here}.gap", entry["gap"], "length")
-        for copy in range(count):
+        for _copy in range(count):
             if vehicles:
                 if gap is None:
                     raise InputError(f"{here}.gap", "(missing)", "the gap to the vehicle ahead")
