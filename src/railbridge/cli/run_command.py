@@ -36,6 +36,12 @@ def register(commands: Any) -> None:
     parser.add_argument("--initial-bounce", help='initial bounce of every vehicle, e.g. "1 in"')
     parser.add_argument("--fidelity", choices=("physical", "dytmopn-1990"))
     parser.add_argument("--gravity", help="gravity with a unit (default 9.80665 m/s^2)")
+    parser.add_argument(
+        "--solver",
+        choices=("fast", "reference"),
+        default="fast",
+        help="fast (default) or the reference dense re-form-and-solve loop",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     parser.add_argument("--plot", metavar="FILE.png", help="plot midspan histories to FILE")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -96,7 +102,7 @@ def handle(arguments: argparse.Namespace) -> int:
     """Run and report."""
     scenario = scenario_from_arguments(arguments)
     quiet = arguments.quiet or arguments.json or not sys.stderr.isatty()
-    response = simulate(scenario, progress=None if quiet else _progress)
+    response = simulate(scenario, progress=None if quiet else _progress, solver=arguments.solver)
     summary = response.summary()
     if arguments.plot:
         response.plot(arguments.plot)

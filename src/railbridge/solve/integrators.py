@@ -99,6 +99,11 @@ class Houbolt:
             back = u - dt * v + 0.5 * dt * dt * a
             self._history = [back + 2.0 * dt * v, u.copy(), back]
 
+    @property
+    def history(self) -> tuple[Array, Array, Array]:
+        """``(u_n, u_{n-1}, u_{n-2})`` as the next step will use them."""
+        return (self._history[0], self._history[1], self._history[2])
+
     def step(
         self, state: State, mass: Array, damping: Array, stiffness: Array, load: Array
     ) -> State:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,7 +24,7 @@ from railbridge.assembly.system import (
     contact,
     step_matrices,
 )
-from railbridge.errors import SimulationError
+from railbridge.errors import InputError, SimulationError
 from railbridge.model.scenario import Scenario
 from railbridge.post.midspan import midspan_segment_mask
 from railbridge.results.response import Response
@@ -132,12 +133,27 @@ def formulation_for(scenario: Scenario) -> Formulation:
     return PhysicalFormulation(scenario, system)
 
 
-def simulate(scenario: Scenario, progress: Progress | None = None) -> Response:
+Solver = Literal["fast", "reference"]
+
+
+def simulate(
+    scenario: Scenario, progress: Progress | None = None, solver: Solver = "fast"
+) -> Response:
     """Run ``scenario`` and return its :class:`~railbridge.results.Response`.
 
-    ``progress``, if given, is called with the fraction done (0 to 1) every few hundred steps.
+    ``progress``, if given, is called with the fraction done (0 to 1) as the run goes.
+    ``solver="reference"`` re-forms and solves the full matrices densely at every step, as
+    the original program did; the default ``"fast"`` solver (:mod:`railbridge.solve.fast`)
+    gives the same numbers in a fraction of the time.
     """
-    return run_formulation(formulation_for(scenario), progress)
+    form = formulation_for(scenario)
+    if solver == "reference":
+        return run_formulation(form, progress)
+    if solver != "fast":
+        raise InputError("solver", solver, "'fast' or 'reference'")
+    from railbridge.solve.fast import run_fast
+
+    return run_fast(form, progress)
 
 
 def run_formulation(form: Formulation, progress: Progress | None = None) -> Response:

@@ -1,0 +1,219 @@
+"""Scenario files (TOML): a bridge, a train and a run, with a unit on every dimensional value.
+
+See ``docs/scenario-format.md`` and ``examples/`` for the format. In short::
+
+    [bridge]
+    preset = "uppal1990-open-deck-s2"   # optional; fields given here override the preset's
+    segments = 40
+
+    [train]
+    preset = "uppal1990-test-train-2"   # or [[train.vehicles]] tables
+    vehicles = 2                         # keep the first K vehicles (optional)
+
+    [run]
+    speed = "50 mph"
+    time_step = "1 ms"
+    integrator = "newmark"               # newmark | houbolt | wilson
+    fidelity = "physical"                # physical | dytmopn-1990
+    initial_bounce = "1 in"              # every vehicle (a low spot at the approach)
+
+    [[initial.vehicles]]                 # or per vehicle, front first
+    bounce = "0.5 in"
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from railbridge.errors import InputError
+from railbridge.io.builders import span_from_table, train_from_table
+from railbridge.io.units import to_si
+from railbridge.model.scenario import (
+    STANDARD_GRAVITY,
+    InitialConditions,
+    Integrator,
+    Scenario,
+    VehicleState,
+)
+from railbridge.model.train import Train
+from railbridge.presets import span_table, train_table
+
+SECTIONS = {"bridge", "train", "run", "initial"}
+RUN_FIELDS = {
+    "speed",
+    "time_step",
+    "integrator",
+    "beta",
+    "gamma",
+    "theta",
+    "fidelity",
+    "gravity",
+    "run_out",
+    "initial_bounce",
+}
+STATE_FIELDS = {
+    "bounce": "length",
+    "pitch": "angle",
+    "roll": "angle",
+    "bounce_rate": "speed",
+    "pitch_rate": "angular_rate",
+    "roll_rate": "angular_rate",
+}
+
+
+def read_scenario_file(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML document of a scenario file."""
+    file = Path(path)
+    try:
+        text = file.read_text(encoding="utf-8")
+    except OSError as error:
+        raise InputError("scenario", str(file), f"a readable file ({error.strerror})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise InputError("scenario", str(file), f"valid TOML ({error})") from None
+
+
+def _section(document: Mapping[str, Any], name: str) -> dict[str, Any]:
+    value = document.get(name, {})
+    if not isinstance(value, dict):
+        raise InputError(name, value, "a table")
+    return dict(value)
+
+
+def _number(field: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InputError(field, value, "a number")
+    return float(value)
+
+
+def _span(document: Mapping[str, Any]) -> Any:
+    section = _section(document, "bridge")
+    table: dict[str, Any] = {}
+    if "preset" in section:
+        preset = section.pop("preset")
+        if not isinstance(preset, str):
+            raise InputError("bridge.preset", preset, "a preset name")
+        table = span_table(preset)
+        table.pop("variants", None)
+    table.update(section)
+    if not table:
+        raise InputError("bridge", "(missing)", "a [bridge] table with a preset or span fields")
+    return span_from_table(table, where="bridge")
+
+
+def _train(document: Mapping[str, Any]) -> Train:
+    section = _section(document, "train")
+    keep = None
+    table: dict[str, Any] = {}
+    if "preset" in section:
+        preset = section.pop("preset")
+        if not isinstance(preset, str):
+            raise InputError("train.preset", preset, "a preset name")
+        table = train_table(preset)
+    if isinstance(section.get("vehicles"), int) and not isinstance(section["vehicles"], bool):
+        keep = section.pop("vehicles")
+    unknown = set(section) - {"vehicles", "name"}
+    if unknown:
+        key = sorted(unknown)[0]
+        raise InputError(f"train.{key}", section[key], "one of preset, name, vehicles")
+    table.update(section)
+    if "vehicles" not in table:
+        raise InputError("train", "(missing)", "a [train] table with a preset or vehicles")
+    train = train_from_table(table, where="train")
+    if keep is not None:
+        try:
+            train = train.leading(keep)
+        except InputError as error:
+            raise error.within("train") from None
+    return train
+
+
+def _state(table: Any, where: str) -> VehicleState:
+    if not isinstance(table, dict):
+        raise InputError(where, table, "a table of initial values")
+    for key in table:
+        if key not in STATE_FIELDS:
+            raise InputError(f"{where}.{key}", table[key], f"one of {', '.join(STATE_FIELDS)}")
+    values = {
+        key: to_si(f"{where}.{key}", table[key], dim)
+        for key, dim in STATE_FIELDS.items()
+        if key in table
+    }
+    return VehicleState(**values)
+
+
+def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
+    """Build a :class:`Scenario` from a parsed scenario document."""
+    if not isinstance(document, Mapping):
+        raise InputError("scenario", document, "a table")
+    for key in document:
+        if key not in SECTIONS:
+            raise InputError(key, document[key], f"one of the sections {sorted(SECTIONS)}")
+    span = _span(document)
+    train = _train(document)
+    run = _section(document, "run")
+    for key in run:
+        if key not in RUN_FIELDS:
+            raise InputError(f"run.{key}", run[key], f"one of {', '.join(sorted(RUN_FIELDS))}")
+    if "speed" not in run:
+        raise InputError("run.speed", "(missing)", "a train speed such as '50 mph'")
+    speed = to_si("run.speed", run["speed"], "speed")
+    time_step = to_si("run.time_step", run.get("time_step", "1 ms"), "time")
+    method = run.get("integrator", "newmark")
+    spec: dict[str, Any] = {"method": method}
+    for key in ("beta", "gamma", "theta"):
+        if key in run:
+            spec[key] = _number(f"run.{key}", run[key])
+    try:
+        integrator = Integrator(**spec)
+    except InputError as error:
+        raise error.within("run") from None
+    gravity = (
+        to_si("run.gravity", run["gravity"], "acceleration")
+        if "gravity" in run
+        else (STANDARD_GRAVITY)
+    )
+    run_out = _number("run.run_out", run["run_out"]) if "run_out" in run else 0.5
+
+    initial_section = _section(document, "initial")
+    states: list[VehicleState] = []
+    if "vehicles" in initial_section:
+        entries = initial_section.pop("vehicles")
+        if not isinstance(entries, list):
+            raise InputError("initial.vehicles", entries, "a list of tables")
+        states = [_state(entry, f"initial.vehicles[{i}]") for i, entry in enumerate(entries)]
+    for key in initial_section:
+        raise InputError(f"initial.{key}", initial_section[key], "only initial.vehicles")
+    if "initial_bounce" in run:
+        if states:
+            raise InputError(
+                "run.initial_bounce", run["initial_bounce"], "not together with initial.vehicles"
+            )
+        bounce = to_si("run.initial_bounce", run["initial_bounce"], "length")
+        states = [VehicleState(bounce=bounce) for _ in train.vehicles]
+    try:
+        return Scenario(
+            span=span,
+            train=train,
+            speed=speed,
+            time_step=time_step,
+            integrator=integrator,
+            fidelity=run.get("fidelity", "physical"),
+            initial=InitialConditions(vehicles=tuple(states)),
+            gravity=gravity,
+            run_out=run_out,
+        )
+    except InputError as error:
+        if error.field.startswith("initial"):
+            raise
+        raw = run.get(error.field, error.value)
+        raise InputError(f"run.{error.field}", raw, error.allowed) from None
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and build the scenario file at ``path``."""
+    return scenario_from_document(read_scenario_file(path))

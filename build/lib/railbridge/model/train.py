@@ -1,0 +1,81 @@
+"""Trains: vehicles in a row with the gaps between them (thesis Eq. 4.29-4.30)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railbridge.errors import InputError
+from railbridge.model._checks import non_negative
+from railbridge.model.vehicle import Vehicle
+
+
+@dataclass(frozen=True)
+class Train:
+    """Any number of vehicles, front first.
+
+    Attributes
+    ----------
+    name:
+        A label.
+    vehicles:
+        The vehicles, the leading one first.
+    gaps:
+        ``ℓ_v``: for each vehicle after the first, the distance from the last axle of the
+        vehicle ahead of it to its own first axle (Eq. 4.30). One fewer than the vehicles.
+    """
+
+    name: str
+    vehicles: tuple[Vehicle, ...]
+    gaps: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        vehicles = tuple(self.vehicles)
+        gaps = tuple(float(g) for g in self.gaps)
+        if len(vehicles) == 0:
+            raise InputError("vehicles", vehicles, "at least one vehicle")
+        for index, vehicle in enumerate(vehicles):
+            if not isinstance(vehicle, Vehicle):
+                raise InputError(f"vehicles[{index}]", vehicle, "a Vehicle")
+        if len(gaps) != len(vehicles) - 1:
+            raise InputError(
+                "gaps", gaps, f"{len(vehicles) - 1} gap(s), one between each pair of vehicles"
+            )
+        for index, gap in enumerate(gaps):
+            non_negative(f"gaps[{index}]", gap)
+        object.__setattr__(self, "vehicles", vehicles)
+        object.__setattr__(self, "gaps", gaps)
+
+    def leading(self, count: int) -> Train:
+        """The first ``count`` vehicles of this train (the consists of thesis Table 4.4)."""
+        if (
+            isinstance(count, bool)
+            or not isinstance(count, int)
+            or not 1 <= count <= len(self.vehicles)
+        ):
+            raise InputError("vehicles", count, f"a whole number from 1 to {len(self.vehicles)}")
+        return Train(
+            name=self.name if count == len(self.vehicles) else f"{self.name} (first {count})",
+            vehicles=self.vehicles[:count],
+            gaps=self.gaps[: count - 1],
+        )
+
+    def first_axle_distances(self) -> NDArray[np.float64]:
+        """Distance of each vehicle's first axle behind the train's first axle (Eq. 4.30)."""
+        distances = np.zeros(len(self.vehicles))
+        for index in range(1, len(self.vehicles)):
+            previous = self.vehicles[index - 1]
+            distances[index] = distances[index - 1] + previous.wheelbase + self.gaps[index - 1]
+        return distances
+
+    @property
+    def length(self) -> float:
+        """Distance from the first axle to the last axle of the train."""
+        return float(self.first_axle_distances()[-1] + self.vehicles[-1].wheelbase)
+
+    @property
+    def wheel_count(self) -> int:
+        """Total number of wheels."""
+        return sum(vehicle.wheel_count for vehicle in self.vehicles)

@@ -1,0 +1,120 @@
+"""The thesis's trains and spans, shipped as TOML data files with their sources.
+
+``list_presets()`` names them; ``load_train(name)`` and ``load_span(name)`` build them. Each
+file may define named *variants*: other readings of the same source (for example the values
+printed in a table where they differ from the program's data cards).
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+import tomllib
+from dataclasses import dataclass
+from importlib import resources
+from typing import Any, Literal
+
+from railbridge.errors import InputError
+from railbridge.io.builders import span_from_table, train_from_table
+from railbridge.model.span import Span
+from railbridge.model.train import Train
+
+Kind = Literal["train", "bridge"]
+
+
+@dataclass(frozen=True)
+class Preset:
+    """One named preset: its kind, description, source and raw table."""
+
+    name: str
+    kind: Kind
+    description: str
+    source: str
+    table: dict[str, Any]
+
+
+def _apply(table: dict[str, Any], path: str, value: Any) -> None:
+    parts = re.findall(r"[^.\[\]]+|\[\d+\]", path)
+    target: Any = table
+    for part in parts[:-1]:
+        target = target[int(part[1:-1])] if part.startswith("[") else target[part]
+    last = parts[-1]
+    if last.startswith("["):
+        target[int(last[1:-1])] = value
+    else:
+        target[last] = value
+
+
+def _catalog() -> dict[str, Preset]:
+    presets: dict[str, Preset] = {}
+    folder = resources.files("railbridge.presets").joinpath("data")
+    for entry in sorted(folder.iterdir(), key=lambda item: item.name):
+        if not entry.name.endswith(".toml"):
+            continue
+        table = tomllib.loads(entry.read_text(encoding="utf-8"))
+        kind: Kind = "train" if "vehicles" in table else "bridge"
+        variants = table.pop("variants", [])
+        base = Preset(
+            name=table["name"],
+            kind=kind,
+            description=table.get("description", ""),
+            source=table.get("source", ""),
+            table=table,
+        )
+        presets[base.name] = base
+        for variant in variants:
+            varied = copy.deepcopy(table)
+            for path, value in variant.get("set", {}).items():
+                _apply(varied, path, value)
+            varied["name"] = variant["name"]
+            presets[variant["name"]] = Preset(
+                name=variant["name"],
+                kind=kind,
+                description=variant.get("description", ""),
+                source=base.source,
+                table=varied,
+            )
+    return presets
+
+
+def list_presets() -> list[Preset]:
+    """Every preset, trains and bridges, base presets and their variants."""
+    return list(_catalog().values())
+
+
+def _find(name: str, kind: Kind) -> Preset:
+    catalog = {key: preset for key, preset in _catalog().items() if preset.kind == kind}
+    if name not in catalog:
+        raise InputError(kind, name, f"one of the {kind} presets ({', '.join(sorted(catalog))})")
+    return catalog[name]
+
+
+def load_train(name: str) -> Train:
+    """The train preset ``name`` (see :func:`list_presets`)."""
+    return train_from_table(_find(name, "train").table, where=f"train preset {name}")
+
+
+def load_span(name: str) -> Span:
+    """The bridge span preset ``name`` (see :func:`list_presets`)."""
+    table = dict(_find(name, "bridge").table)
+    return span_from_table(table, where=f"bridge preset {name}")
+
+
+def train_table(name: str) -> dict[str, Any]:
+    """A copy of the raw table of train preset ``name`` (for scenario files that modify it)."""
+    return copy.deepcopy(_find(name, "train").table)
+
+
+def span_table(name: str) -> dict[str, Any]:
+    """A copy of the raw table of bridge preset ``name``."""
+    return copy.deepcopy(_find(name, "bridge").table)
+
+
+__all__ = [
+    "Preset",
+    "list_presets",
+    "load_span",
+    "load_train",
+    "span_table",
+    "train_table",
+]

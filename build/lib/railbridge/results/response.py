@@ -1,0 +1,143 @@
+"""One container per run: every time history a simulation produces."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railbridge.assembly.wheels import WheelTable
+from railbridge.model.scenario import Scenario
+from railbridge.model.vehicle import VEHICLE_DOFS
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from railbridge.post.summary import Summary
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Response:
+    """Time histories of one train crossing (SI units throughout).
+
+    Attributes
+    ----------
+    scenario:
+        The scenario that was run.
+    time:
+        ``(steps + 1,)`` instants, from 0 (first axle at the entry support).
+    node_positions:
+        ``(n,)`` positions of the interior nodes along each chord.
+    displacement, velocity, acceleration:
+        ``(steps + 1, 2n)`` node histories, chord 1 then chord 2, downward positive.
+    vehicle_displacement, vehicle_velocity, vehicle_acceleration:
+        ``(steps + 1, vehicles, 3)`` body histories: bounce (m), pitch (rad), roll (rad).
+    wheel_load:
+        ``(steps + 1, wheels)`` wheel-rail loads from Eq. 4.12, evaluated with the same coupling
+        as the equations of motion (on rigid track before and after the span).
+    static_displacement:
+        ``(steps + 1, 2n)`` static node displacements under the wheel weights at their current
+        positions: the influence-line response to the rolling loads (Section 4.5.3 j).
+    midspan_wheel_load:
+        ``(steps + 1, 2)``: per rail, the largest load of a wheel on a segment next to midspan
+        (NaN when there is none). In the ``dytmopn-1990`` mode this holds the original
+        program's CONFOR values instead (see the errata).
+    fundamental_frequency:
+        ``f₁`` of one chord (Hz), from Eq. 4.10.
+    wheels:
+        The wheel table (vehicle, axle, rail, static load of every wheel).
+    report_stride:
+        Maxima of midspan displacement and acceleration are taken every ``report_stride`` steps
+        (1 normally; 2 in the ``dytmopn-1990`` mode, which printed every second step).
+    """
+
+    scenario: Scenario
+    time: Array
+    node_positions: Array
+    displacement: Array
+    velocity: Array
+    acceleration: Array
+    vehicle_displacement: Array
+    vehicle_velocity: Array
+    vehicle_acceleration: Array
+    wheel_load: Array
+    static_displacement: Array
+    midspan_wheel_load: Array
+    fundamental_frequency: float
+    wheels: WheelTable
+    report_stride: int = 1
+
+    @property
+    def wheel_position(self) -> Array:
+        """``(steps + 1, wheels)`` position of every wheel along the span."""
+        return self.scenario.speed * self.time[:, None] - self.wheels.distance[None, :]
+
+    def summary(self) -> Summary:
+        """The engineering numbers of the run: maxima, DLF and DDF (see :mod:`railbridge.post`)."""
+        from railbridge.post.summary import summarize
+
+        return summarize(self)
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """All histories in one wide table, one row per instant (SI units in column names)."""
+        import pandas as pd
+
+        columns: dict[str, Any] = {"time_s": self.time}
+        n = self.node_positions.size
+        for chord in (1, 2):
+            for k in range(n):
+                column = (chord - 1) * n + k
+                label = f"chord{chord}_node{k + 1}"
+                columns[f"{label}_displacement_m"] = self.displacement[:, column]
+                columns[f"{label}_velocity_m_s"] = self.velocity[:, column]
+                columns[f"{label}_acceleration_m_s2"] = self.acceleration[:, column]
+                columns[f"{label}_static_displacement_m"] = self.static_displacement[:, column]
+        units = {"bounce": "m", "pitch": "rad", "roll": "rad"}
+        for vehicle in range(self.vehicle_displacement.shape[1]):
+            for dof, name in enumerate(VEHICLE_DOFS):
+                label = f"vehicle{vehicle + 1}_{name}"
+                columns[f"{label}_{units[name]}"] = self.vehicle_displacement[:, vehicle, dof]
+        for wheel in range(self.wheels.count):
+            label = (
+                f"vehicle{self.wheels.vehicle[wheel] + 1}_axle{self.wheels.axle[wheel] + 1}"
+                f"_rail{self.wheels.rail[wheel]}"
+            )
+            columns[f"{label}_load_n"] = self.wheel_load[:, wheel]
+        for rail in (1, 2):
+            columns[f"midspan_rail{rail}_wheel_load_n"] = self.midspan_wheel_load[:, rail - 1]
+        return pd.DataFrame(columns)
+
+    def save(self, path: str | Path) -> None:
+        """Write the histories to a compressed ``.npz`` file (see :meth:`load_arrays`)."""
+        np.savez_compressed(
+            Path(path),
+            time=self.time,
+            node_positions=self.node_positions,
+            displacement=self.displacement,
+            velocity=self.velocity,
+            acceleration=self.acceleration,
+            vehicle_displacement=self.vehicle_displacement,
+            vehicle_velocity=self.vehicle_velocity,
+            vehicle_acceleration=self.vehicle_acceleration,
+            wheel_load=self.wheel_load,
+            static_displacement=self.static_displacement,
+            midspan_wheel_load=self.midspan_wheel_load,
+            fundamental_frequency=self.fundamental_frequency,
+        )
+
+    @staticmethod
+    def load_arrays(path: str | Path) -> dict[str, Array]:
+        """The arrays written by :meth:`save`, by name."""
+        with np.load(Path(path)) as data:
+            return {key: np.asarray(data[key]) for key in data.files}
+
+    def plot(self, path: str | Path | None = None) -> Any:
+        """Midspan displacement and acceleration against time (see :mod:`railbridge.plotting`)."""
+        from railbridge.plotting.histories import plot_midspan
+
+        return plot_midspan(self, path)

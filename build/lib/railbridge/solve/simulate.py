@@ -1,0 +1,213 @@
+"""The time loop: move the train, add the wheels to the matrices, step, record.
+
+``simulate(scenario)`` runs either fidelity level. The physical model (Chapter 4 as intended)
+is :class:`PhysicalFormulation`; the original program's numbers come from
+:class:`railbridge.solve.legacy.Dytmopn1990Formulation`, which changes only what the listing
+does differently (coupling, damping layout, initial state, wheel-load routine, step limit).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railbridge.assembly.span import node_positions
+from railbridge.assembly.system import (
+    Contact,
+    StepMatrices,
+    System,
+    build_system,
+    contact,
+    step_matrices,
+)
+from railbridge.errors import SimulationError
+from railbridge.model.scenario import Scenario
+from railbridge.post.midspan import midspan_segment_mask
+from railbridge.results.response import Response
+from railbridge.solve.integrators import Houbolt, NewmarkBeta, State, StepRule, WilsonTheta
+
+Array = NDArray[np.float64]
+Progress = Callable[[float], None]
+
+
+def wheel_loads(system: System, where: Contact, state: State) -> Array:
+    """Every wheel's wheel-rail load, Eq. 4.12 with damping.
+
+    ``F_i = (M_s + M_u) g + k_i s_i + c_i ṡ_i - M_u N_iᵀ ü`` with ``s_i = a_iᵀ y - N_iᵀ u``;
+    a wheel off the span rides on rigid track (``N_i = 0``).
+    """
+    wheels = system.wheels
+    s = system.span_dofs
+    dofs = system.wheel_dofs()
+    compression = np.einsum("ij,ij->i", wheels.lever, state.displacement[dofs])
+    rate = np.einsum("ij,ij->i", wheels.lever, state.velocity[dofs])
+    on = where.wheels
+    compression[on] -= where.interpolation.T @ state.displacement[:s]
+    rate[on] -= where.interpolation.T @ state.velocity[:s]
+    loads = wheels.static_loads(system.gravity) + wheels.stiffness * compression
+    loads += wheels.damping * rate
+    loads[on] -= wheels.unsprung_mass[on] * (where.interpolation.T @ state.acceleration[:s])
+    return np.asarray(loads, dtype=float)
+
+
+@dataclass
+class PhysicalFormulation:
+    """The Chapter 4 model as intended, consistent throughout."""
+
+    scenario: Scenario
+    system: System
+    report_stride: int = 1
+
+    def step_count(self) -> int:
+        """Steps until the last axle is ``run_out`` span lengths past the span."""
+        return self.scenario.step_count
+
+    def damping(self, matrices: StepMatrices) -> Array:
+        """The damping matrix of this step: constant part plus the wheels' dampers."""
+        return matrices.damping
+
+    def coupling(self, where: Contact) -> Array | None:
+        """``None``: the span-vehicle coupling of Eq. 4.28 as derived."""
+        return None
+
+    def initial_state(self) -> State:
+        """The scenario's initial conditions; vehicles default to static equilibrium."""
+        system, initial = self.system, self.scenario.initial
+        u = np.zeros(system.dofs)
+        v = np.zeros(system.dofs)
+        s = system.span_dofs
+        if initial.span_displacement:
+            u[:s] = initial.span_displacement
+        if initial.span_velocity:
+            v[:s] = initial.span_velocity
+        for index, vehicle in enumerate(initial.vehicles):
+            body = slice(s + 3 * index, s + 3 * index + 3)
+            u[body] = vehicle.displacement
+            v[body] = vehicle.velocity
+        return State(u, v, np.zeros(system.dofs))
+
+    def initial_acceleration(self, state: State, matrices: StepMatrices) -> Array:
+        """``M a₀ = f₀ - C v₀ - K u₀``: equilibrium at the start."""
+        rhs = (
+            matrices.load
+            - self.damping(matrices) @ state.velocity
+            - matrices.stiffness @ state.displacement
+        )
+        return np.asarray(np.linalg.solve(matrices.mass, rhs), dtype=float)
+
+    def integrator(self) -> StepRule:
+        """The step rule the scenario asks for."""
+        spec = self.scenario.integrator
+        dt = self.scenario.time_step
+        if spec.method == "newmark":
+            return NewmarkBeta(dt, spec.beta, spec.gamma)
+        if spec.method == "houbolt":
+            return Houbolt(dt, starting="taylor")
+        return WilsonTheta(dt, spec.theta)
+
+    def midspan_loads(self, where: Contact, positions: Array, state: State, loads: Array) -> Array:
+        """Per rail, the largest load of a wheel on a segment next to midspan (NaN if none)."""
+        near = midspan_segment_mask(self.system.span, positions)
+        out = np.full(2, np.nan)
+        for rail in (1, 2):
+            chosen = near & (self.system.wheels.rail == rail)
+            if np.any(chosen):
+                out[rail - 1] = float(np.max(loads[chosen]))
+        return out
+
+
+Formulation = PhysicalFormulation
+
+
+def formulation_for(scenario: Scenario) -> Formulation:
+    """The formulation of ``scenario.fidelity``."""
+    system = build_system(scenario)
+    if scenario.fidelity == "dytmopn-1990":
+        from railbridge.solve.legacy import Dytmopn1990Formulation
+
+        return Dytmopn1990Formulation(scenario, system)
+    return PhysicalFormulation(scenario, system)
+
+
+def simulate(scenario: Scenario, progress: Progress | None = None) -> Response:
+    """Run ``scenario`` and return its :class:`~railbridge.results.Response`.
+
+    ``progress``, if given, is called with the fraction done (0 to 1) every few hundred steps.
+    """
+    return run_formulation(formulation_for(scenario), progress)
+
+
+def run_formulation(form: Formulation, progress: Progress | None = None) -> Response:
+    """The time loop of :func:`simulate` for a given formulation."""
+    scenario = form.scenario
+    system = form.system
+    wheels = system.wheels
+    s = system.span_dofs
+    vehicles = system.vehicle_count
+    steps = form.step_count()
+    dt = scenario.time_step
+    speed = scenario.speed
+
+    time = np.arange(steps + 1, dtype=float) * dt
+    z = np.empty((steps + 1, system.dofs))
+    zdot = np.empty_like(z)
+    zddot = np.empty_like(z)
+    loads = np.empty((steps + 1, wheels.count))
+    static = np.empty((steps + 1, s))
+    midspan = np.empty((steps + 1, 2))
+
+    state = form.initial_state()
+    positions = wheels.positions(0.0, speed)
+    where = contact(system, positions)
+    matrices = step_matrices(system, where, form.coupling(where))
+    state.acceleration = form.initial_acceleration(state, matrices)
+    rule = form.integrator()
+    rule.start(state, matrices.load)
+
+    def record(step: int, where: Contact, positions: Array, load_vector: Array) -> None:
+        z[step], zdot[step], zddot[step] = state.displacement, state.velocity, state.acceleration
+        loads[step] = wheel_loads(system, where, state)
+        static[step] = system.flexibility @ load_vector[:s]
+        midspan[step] = form.midspan_loads(where, positions, state, loads[step])
+
+    record(0, where, positions, matrices.load)
+    report_every = max(1, steps // 50)
+    for step in range(1, steps + 1):
+        positions = wheels.positions(step * dt, speed)
+        where = contact(system, positions)
+        matrices = step_matrices(system, where, form.coupling(where))
+        state = rule.step(
+            state, matrices.mass, form.damping(matrices), matrices.stiffness, matrices.load
+        )
+        if not np.all(np.isfinite(state.displacement)):
+            bad = int(np.flatnonzero(~np.isfinite(state.displacement))[0])
+            raise SimulationError(
+                f"the solution became non-finite at t = {step * dt:.6g} s in degree of freedom "
+                f"{bad}; reduce the time step or check the input"
+            )
+        record(step, where, positions, matrices.load)
+        if progress is not None and step % report_every == 0:
+            progress(step / steps)
+    if progress is not None:
+        progress(1.0)
+
+    return Response(
+        scenario=scenario,
+        time=time,
+        node_positions=node_positions(system.span),
+        displacement=z[:, :s],
+        velocity=zdot[:, :s],
+        acceleration=zddot[:, :s],
+        vehicle_displacement=z[:, s:].reshape(steps + 1, vehicles, 3),
+        vehicle_velocity=zdot[:, s:].reshape(steps + 1, vehicles, 3),
+        vehicle_acceleration=zddot[:, s:].reshape(steps + 1, vehicles, 3),
+        wheel_load=loads,
+        static_displacement=static,
+        midspan_wheel_load=midspan,
+        fundamental_frequency=system.circular_frequency / (2.0 * np.pi),
+        wheels=wheels,
+        report_stride=form.report_stride,
+    )
