@@ -7,7 +7,7 @@ the original program did. This module gives the same numbers at a small fraction
 * **physical fidelity**: each chord is written with its node rotations as extra, massless
   degrees of freedom. Cubic beam elements are exact for a beam loaded at its nodes, so
   condensing the rotations out gives exactly the stiffness of Eq. 4.5 by inversion, and every
-  step solves the same equations; but the span matrix is now banded (half-bandwidth 7 with
+  step solves the same equations; but the span matrix is now banded (half-bandwidth 6 with
   the two chords interleaved node by node), and each wheel adds a 4×4 term inside the band.
   Vehicles enter as an arrow border: a vehicle with wheels on the span is eliminated by a
   Schur complement of at most a few times three unknowns; a vehicle off the span is a 3×3
@@ -40,15 +40,18 @@ IntArray = NDArray[np.int64]
 Progress = Callable[[float], None]
 
 NEWMARK, HOUBOLT, WILSON = 0, 1, 2
-HALF_BANDWIDTH = 7
+HALF_BANDWIDTH = 6
+#: Up to this many span dofs the static displacements use the dense flexibility matrix.
+DENSE_STATIC_LIMIT = 200
 
 
 # --------------------------------------------------------------------------------------------
 # Banded Cholesky (lower storage: band[i - j, j] = A[i, j] for 0 <= i - j <= bandwidth)
 
 
-@njit(cache=True)
-def _band_cholesky(band: Array) -> None:  # pragma: no cover - compiled
+@njit(cache=True, error_model="numpy")
+def _band_cholesky(band: Array, inverse_diagonal: Array) -> None:  # pragma: no cover - compiled
+    """Factor ``band`` in place as ``L Lᵀ``; keep ``1 / L_jj`` for the solves."""
     width = band.shape[0] - 1
     size = band.shape[1]
     for j in range(size):
@@ -57,34 +60,71 @@ def _band_cholesky(band: Array) -> None:  # pragma: no cover - compiled
             total -= band[j - k, k] * band[j - k, k]
         pivot = math.sqrt(total)
         band[0, j] = pivot
+        reciprocal = 1.0 / pivot
+        inverse_diagonal[j] = reciprocal
         for i in range(j + 1, min(size, j + width + 1)):
             total = band[i - j, j]
             for k in range(max(0, i - width), j):
                 total -= band[i - k, k] * band[j - k, k]
-            band[i - j, j] = total / pivot
+            band[i - j, j] = total * reciprocal
 
 
-@njit(cache=True)
-def _band_solve(band: Array, rhs: Array) -> None:  # pragma: no cover - compiled
+@njit(cache=True, error_model="numpy")
+def _band_forward(
+    band: Array, inverse_diagonal: Array, rhs: Array, first: int
+) -> None:  # pragma: no cover - compiled
+    """``rhs <- L⁻¹ rhs`` for a right-hand side that is zero before index ``first``."""
     width = band.shape[0] - 1
     size = band.shape[1]
-    for i in range(size):
+    for i in range(first, size):
         total = rhs[i]
-        for k in range(max(0, i - width), i):
+        for k in range(max(first, i - width), i):
             total -= band[i - k, k] * rhs[k]
-        rhs[i] = total / band[0, i]
+        rhs[i] = total * inverse_diagonal[i]
+
+
+@njit(cache=True, error_model="numpy")
+def _band_backward(band: Array, inverse_diagonal: Array, rhs: Array) -> None:  # pragma: no cover
+    """``rhs <- L⁻ᵀ rhs``."""
+    width = band.shape[0] - 1
+    size = band.shape[1]
     for i in range(size - 1, -1, -1):
         total = rhs[i]
         for k in range(i + 1, min(size, i + width + 1)):
             total -= band[k - i, i] * rhs[k]
-        rhs[i] = total / band[0, i]
+        rhs[i] = total * inverse_diagonal[i]
+
+
+@njit(cache=True, error_model="numpy")
+def _small_solve(matrix: Array, rhs: Array, size: int) -> None:  # pragma: no cover - compiled
+    """Solve the leading ``size`` × ``size`` system in place (Gauss, partial pivoting)."""
+    for col in range(size):
+        pivot = col
+        for row in range(col + 1, size):
+            if abs(matrix[row, col]) > abs(matrix[pivot, col]):
+                pivot = row
+        if pivot != col:
+            for k in range(size):
+                matrix[col, k], matrix[pivot, k] = matrix[pivot, k], matrix[col, k]
+            rhs[col], rhs[pivot] = rhs[pivot], rhs[col]
+        for row in range(col + 1, size):
+            factor = matrix[row, col] / matrix[col, col]
+            if factor != 0.0:
+                for k in range(col, size):
+                    matrix[row, k] -= factor * matrix[col, k]
+                rhs[row] -= factor * rhs[col]
+    for row in range(size - 1, -1, -1):
+        total = rhs[row]
+        for k in range(row + 1, size):
+            total -= matrix[row, k] * rhs[k]
+        rhs[row] = total / matrix[row, row]
 
 
 # --------------------------------------------------------------------------------------------
 # Pieces shared by both kernels
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _wheel_geometry(
     x: float,
     rail: int,
@@ -120,7 +160,7 @@ def _wheel_geometry(
         nodes[3] = -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rule_vectors(
     method: int,
     dt: float,
@@ -159,7 +199,7 @@ def _rule_vectors(
     return 6.0 / (tau * tau), 3.0 / tau
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rule_update(
     method: int,
     dt: float,
@@ -206,7 +246,7 @@ def _rule_update(
         u_new[i] = u[i] + dt * v[i] + dt * dt / 6.0 * (a_new[i] + 2.0 * a[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _record_loads(
     step: int,
     count: int,
@@ -253,9 +293,9 @@ def _record_loads(
         loads[step, i] -= stiffness[i] * nu + damping[i] * nv + unsprung[i] * na
     near[step, 0] = np.nan
     near[step, 1] = np.nan
-    for i in range(wheels):
-        x = speed_t - distance[i]
-        if abs(x - 0.5 * length) <= ls * (1.0 + 1e-12):
+    for w in range(count):
+        i = on[w]
+        if abs(xs[w] - 0.5 * length) <= ls * (1.0 + 1e-12):
             r = rail[i] - 1
             if np.isnan(near[step, r]) or loads[step, i] > near[step, r]:
                 near[step, r] = loads[step, i]
@@ -265,7 +305,7 @@ def _record_loads(
 # Physical fidelity: banded span with rotations, vehicles as an arrow border
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _physical_chunk(
     start: int,
     stop: int,
@@ -324,6 +364,15 @@ def _physical_chunk(
     f_now = np.empty(span_dofs)
     on_vehicle = np.full(vehicles, -1, dtype=np.int64)
     vehicles_on = np.empty(vehicles, dtype=np.int64)
+    most = 3 * vehicles
+    solved_columns = np.zeros((most, size))
+    schur = np.zeros((most, most))
+    schur_rhs = np.zeros(most)
+    first_entry = np.empty(most, dtype=np.int64)
+    inverse_diagonal = np.empty(size)
+    empty_inverse = np.empty(size)
+    empty_factor = band0.copy()
+    _band_cholesky(empty_factor, empty_inverse)
     for step in range(start, stop):
         u = history0 if (method == HOUBOLT and step == 1) else z[step - 1]
         v = zd[step - 1]
@@ -397,7 +446,13 @@ def _physical_chunk(
                     b2 = band_index[n2]
                     if b1 >= b2:
                         band[b1 - b2, b2] += diagonal * weight_table[w, c1] * weight_table[w, c2]
-        _band_cholesky(band)
+        if count > 0:
+            _band_cholesky(band, inverse_diagonal)
+            factor = band
+            reciprocal = inverse_diagonal
+        else:
+            factor = empty_factor
+            reciprocal = empty_inverse
         # Which vehicles have wheels on the span.
         nv = 0
         for w in range(count):
@@ -406,13 +461,18 @@ def _physical_chunk(
                 on_vehicle[q] = nv
                 vehicles_on[nv] = q
                 nv += 1
-        # Span right-hand side in band layout; coupling columns X = A_uu^-1 A_uy.
+        m = 3 * nv
+        # With A_uu = L Lᵀ and G = L⁻¹ A_uy: S = A_yy - Gᵀ G, y = S⁻¹ (r_y - Gᵀ L⁻¹ r_u),
+        # u = L⁻ᵀ (L⁻¹ r_u - G y). Columns of A_uy are zero before their first wheel node.
         for k in range(size):
             ub[k] = 0.0
         for d in range(span_dofs):
             ub[band_index[d]] = rhs[d]
-        _band_solve(band, ub)
-        columns = np.zeros((3 * nv, size))
+        _band_forward(factor, reciprocal, ub, 0)
+        for col in range(m):
+            first_entry[col] = size
+            for k in range(size):
+                solved_columns[col, k] = 0.0
         for w in range(count):
             i = on[w]
             slot = on_vehicle[vehicle[i]]
@@ -420,40 +480,48 @@ def _physical_chunk(
             for c in range(4):
                 node = node_table[w, c]
                 if node >= 0:
+                    k = band_index[node]
                     for r in range(3):
-                        columns[3 * slot + r, band_index[node]] -= (
+                        solved_columns[3 * slot + r, k] -= (
                             coupling * weight_table[w, c] * lever[i, r]
                         )
-        solved_columns = columns.copy()
-        for col in range(3 * nv):
-            _band_solve(band, solved_columns[col])
-        # Schur complement on the vehicles on the span.
-        schur = np.zeros((3 * nv, 3 * nv))
-        schur_rhs = np.zeros(3 * nv)
+                        if k < first_entry[3 * slot + r]:
+                            first_entry[3 * slot + r] = k
+        for col in range(m):
+            _band_forward(factor, reciprocal, solved_columns[col], first_entry[col])
         for slot in range(nv):
             q = vehicles_on[slot]
             for r in range(3):
                 schur_rhs[3 * slot + r] = rhs[span_dofs + 3 * q + r]
-                for s in range(3):
-                    schur[3 * slot + r, 3 * slot + s] = body_matrix[q, r, s]
-        for row in range(3 * nv):
-            for k in range(size):
-                value = columns[row, k]
-                if value != 0.0:
-                    schur_rhs[row] -= value * ub[k]
-                    for col in range(3 * nv):
-                        schur[row, col] -= value * solved_columns[col, k]
-        y_on = np.linalg.solve(schur, schur_rhs) if nv > 0 else schur_rhs
-        for col in range(3 * nv):
-            for k in range(size):
-                ub[k] -= solved_columns[col, k] * y_on[col]
+                for col in range(m):
+                    schur[3 * slot + r, col] = 0.0
+                for t in range(3):
+                    schur[3 * slot + r, 3 * slot + t] = body_matrix[q, r, t]
+        for row in range(m):
+            start_row = first_entry[row]
+            total = 0.0
+            for k in range(start_row, size):
+                total += solved_columns[row, k] * ub[k]
+            schur_rhs[row] -= total
+            for col in range(m):
+                begin = max(start_row, first_entry[col])
+                total = 0.0
+                for k in range(begin, size):
+                    total += solved_columns[row, k] * solved_columns[col, k]
+                schur[row, col] -= total
+        _small_solve(schur, schur_rhs, m)
+        for col in range(m):
+            y_col = schur_rhs[col]
+            for k in range(first_entry[col], size):
+                ub[k] -= solved_columns[col, k] * y_col
+        _band_backward(factor, reciprocal, ub)
         for d in range(span_dofs):
             solved[d] = ub[band_index[d]]
         for q in range(vehicles):
             slot = on_vehicle[q]
             if slot >= 0:
                 for r in range(3):
-                    solved[span_dofs + 3 * q + r] = y_on[3 * slot + r]
+                    solved[span_dofs + 3 * q + r] = schur_rhs[3 * slot + r]
             else:
                 for r in range(3):
                     total = 0.0
@@ -552,18 +620,22 @@ def _span_band(
 
 
 def _chunks(steps: int) -> list[tuple[int, int]]:
-    size = max(1, steps // 50)
+    """Step ranges between progress reports: about 50 of them, of at least 5,000 steps."""
+    size = max(5000, steps // 50)
     return [(start, min(steps + 1, start + size)) for start in range(1, steps + 1, size)]
 
 
-def run_fast(form: Any, progress: Progress | None = None) -> Response:
-    """Run ``form`` (a formulation of :mod:`railbridge.solve.simulate`) with the fast solver."""
+def run_fast(form: Any, progress: Progress | None = None, steps: int | None = None) -> Response:
+    """Run ``form`` (a formulation of :mod:`railbridge.solve.simulate`) with the fast solver.
+
+    ``steps`` stops the run early (the benchmarks use it to separate set-up from stepping).
+    """
     from railbridge.solve.legacy import Dytmopn1990Formulation
 
     if isinstance(form, Dytmopn1990Formulation):
         from railbridge.solve.fast_legacy import run_fast_legacy
 
-        legacy: Response = run_fast_legacy(form, progress)
+        legacy: Response = run_fast_legacy(form, progress, steps)
         return legacy
     scenario = form.scenario
     system = form.system
@@ -571,7 +643,7 @@ def run_fast(form: Any, progress: Progress | None = None) -> Response:
     wheels = system.wheels
     s = system.span_dofs
     vehicles = system.vehicle_count
-    steps = form.step_count()
+    steps = form.step_count() if steps is None else min(steps, form.step_count())
     dt = scenario.time_step
     speed = scenario.speed
     spec = scenario.integrator
@@ -622,6 +694,7 @@ def run_fast(form: Any, progress: Progress | None = None) -> Response:
             system.stiffness[block, block] + cm * np.diag(body_mass[q]) + (cc * body_damping[q])
         )
 
+    body_inverse = np.linalg.inv(body_matrix)
     z = np.empty((steps + 1, system.dofs))
     zd = np.empty_like(z)
     zdd = np.empty_like(z)
@@ -666,7 +739,7 @@ def run_fast(form: Any, progress: Progress | None = None) -> Response:
             body_mass,
             body_damping,
             body_matrix,
-            np.linalg.inv(body_matrix),
+            body_inverse,
             history0,
             history1,
             history2,
@@ -704,7 +777,10 @@ def build_response(
     s = system.span_dofs
     steps = z.shape[0] - 1
     vehicles = system.vehicle_count
-    static = static_band_displacements(system.span, nodal_load)
+    if s <= DENSE_STATIC_LIMIT:
+        static = nodal_load @ system.flexibility.T
+    else:
+        static = static_band_displacements(system.span, nodal_load)
     return Response(
         scenario=form.scenario,
         time=np.arange(steps + 1, dtype=float) * form.scenario.time_step,

@@ -37,7 +37,7 @@ from railbridge.solve.simulate import wheel_loads
 Array = NDArray[np.float64]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _confor(
     step: int,
     speed_t: float,
@@ -92,7 +92,7 @@ def _confor(
     near[step, 1] = weight[wheel] + far_term
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _legacy_chunk(
     start: int,
     stop: int,
@@ -266,14 +266,14 @@ def _legacy_chunk(
     return -1
 
 
-def run_fast_legacy(form: Any, progress: Progress | None = None) -> Any:
+def run_fast_legacy(form: Any, progress: Progress | None = None, steps: int | None = None) -> Any:
     """Run a :class:`~railbridge.solve.legacy.Dytmopn1990Formulation` with the dense kernel."""
     scenario = form.scenario
     system = form.system
     span = system.span
     wheels = system.wheels
     s = system.span_dofs
-    steps = form.step_count()
+    steps = form.step_count() if steps is None else min(steps, form.step_count())
     dt = scenario.time_step
     speed = scenario.speed
     spec = scenario.integrator

@@ -156,14 +156,20 @@ def simulate(
     return run_fast(form, progress)
 
 
-def run_formulation(form: Formulation, progress: Progress | None = None) -> Response:
-    """The time loop of :func:`simulate` for a given formulation."""
+def run_formulation(
+    form: Formulation, progress: Progress | None = None, steps: int | None = None
+) -> Response:
+    """The time loop of :func:`simulate` for a given formulation (the reference solver).
+
+    ``steps`` stops the run early (the benchmarks time the reference on a prefix of a long
+    run).
+    """
     scenario = form.scenario
     system = form.system
     wheels = system.wheels
     s = system.span_dofs
     vehicles = system.vehicle_count
-    steps = form.step_count()
+    steps = form.step_count() if steps is None else min(steps, form.step_count())
     dt = scenario.time_step
     speed = scenario.speed
 
