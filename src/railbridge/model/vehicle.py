@@ -78,7 +78,7 @@ class Vehicle:
         positive("pitch_inertia", self.pitch_inertia)
         positive("roll_inertia", self.roll_inertia)
         positive("contact_half_gauge", self.contact_half_gauge)
-        positive("wheel_stiffness", self.wheel_stiffness)
+        non_negative("wheel_stiffness", self.wheel_stiffness)
         non_negative("sprung_mass_per_wheel", self.sprung_mass_per_wheel)
         non_negative("unsprung_mass_per_wheel", self.unsprung_mass_per_wheel)
         non_negative("wheel_damping", self.wheel_damping)
