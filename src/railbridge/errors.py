@@ -31,7 +31,9 @@ class InputError(RailbridgeError, ValueError):
         self.field = field
         self.value = value
         self.allowed = allowed
-        super().__init__(f"{field}: got {value!r}; expected {allowed}")
+        shown = field.encode("unicode_escape").decode("ascii")
+        expected = allowed.encode("unicode_escape").decode("ascii")
+        super().__init__(f"{shown}: got {value!r}; expected {expected}")
 
     def within(self, prefix: str) -> InputError:
         """The same error with ``prefix`` prepended to its field path."""

@@ -67,7 +67,7 @@ def test_leading_vehicles(train2: Train) -> None:
     ("field", "value"),
     [
         ("body_mass", -1.0),
-        ("wheel_stiffness", 0.0),
+        ("wheel_stiffness", -1.0),
         ("unsprung_mass_per_wheel", float("nan")),
         ("wheel_damping", -3.0),
     ],

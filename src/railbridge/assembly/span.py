@@ -6,6 +6,8 @@ Node numbering: the ``n = n_s - 1`` interior nodes of chord 1 are degrees of fre
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import scipy.linalg
 from numpy.typing import NDArray
@@ -44,16 +46,26 @@ def node_mass(span: Span, gravity: float) -> float:
     return span.mass_per_length(gravity) * span.segment_length
 
 
+@lru_cache(maxsize=64)
+def chord_circular_frequencies(span: Span, gravity: float) -> tuple[float, ...]:
+    """All ``ω`` (rad/s) of one lumped chord, ascending (Eq. 4.8), cached per span."""
+    stiffness = chord_stiffness(span)
+    eigenvalues = scipy.linalg.eigvalsh(stiffness / node_mass(span, gravity))
+    return tuple(float(value) for value in np.sqrt(eigenvalues))
+
+
 def fundamental_circular_frequency(span: Span, gravity: float) -> float:
     """``ω₁`` (rad/s) of one lumped chord, from the eigenproblem of Eq. 4.10.
 
     The thesis finds the largest eigenvalue ``1/ω²`` of ``f_c M_c`` by the power method; the
     same value is the smallest root of ``det(K_c - ω² M_c) = 0``, solved here directly.
     """
-    stiffness = chord_stiffness(span)
-    mass = node_mass(span, gravity)
-    eigenvalues = scipy.linalg.eigvalsh(stiffness / mass)
-    return float(np.sqrt(eigenvalues[0]))
+    return chord_circular_frequencies(span, gravity)[0]
+
+
+def highest_circular_frequency(span: Span, gravity: float) -> float:
+    """``ω_max`` (rad/s) of one lumped chord: what limits a conditionally stable time step."""
+    return chord_circular_frequencies(span, gravity)[-1]
 
 
 def two_chord(block: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -104,6 +104,8 @@ def handle(arguments: argparse.Namespace) -> int:
     quiet = arguments.quiet or arguments.json or not sys.stderr.isatty()
     response = simulate(scenario, progress=None if quiet else _progress, solver=arguments.solver)
     summary = response.summary()
+    for line in (*summary.warnings, *summary.lift_off):
+        print(f"railbridge: warning: {line}", file=sys.stderr)
     if arguments.plot:
         response.plot(arguments.plot)
     if arguments.json:

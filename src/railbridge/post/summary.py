@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from railbridge.post.guards import lift_off_events
 from railbridge.post.midspan import midspan_weights
 
 if TYPE_CHECKING:
@@ -43,6 +44,8 @@ class Summary:
     dynamic_load_factor: Pair
     fidelity: str
     steps: int
+    warnings: tuple[str, ...] = ()
+    lift_off: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, object]:
         """A JSON-ready dictionary; pairs become two-element lists."""
@@ -85,4 +88,6 @@ def summarize(response: Response) -> Summary:
         dynamic_load_factor=_pair(load_max / static_wheel),
         fidelity=response.scenario.fidelity,
         steps=int(response.time.size - 1),
+        warnings=response.warnings,
+        lift_off=tuple(event.describe() for event in lift_off_events(response)),
     )

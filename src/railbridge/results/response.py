@@ -54,6 +54,8 @@ class Response:
     report_stride:
         Maxima of midspan displacement and acceleration are taken every ``report_stride`` steps
         (1 normally; 2 in the ``dytmopn-1990`` mode, which printed every second step).
+    warnings:
+        What the run found doubtful about its own input (e.g. a coarse time step).
     """
 
     scenario: Scenario
@@ -71,6 +73,7 @@ class Response:
     fundamental_frequency: float
     wheels: WheelTable
     report_stride: int = 1
+    warnings: tuple[str, ...] = ()
 
     @property
     def wheel_position(self) -> Array:

@@ -414,6 +414,7 @@ def _physical_chunk(
         for j in range(band.shape[0]):
             for k in range(size):
                 band[j, k] = band0[j, k]
+        changed = False
         for w in range(count):
             i = on[w]
             base = span_dofs + 3 * vehicle[i]
@@ -434,6 +435,9 @@ def _physical_chunk(
             for r in range(3):
                 rhs[base + r] -= damping[i] * lever[i, r] * n_xc
             diagonal = stiffness[i] + cm * unsprung[i] + cc * damping[i]
+            if diagonal == 0.0:
+                continue  # a moving force: nothing to add to the matrix
+            changed = True
             for c1 in range(4):
                 n1 = node_table[w, c1]
                 if n1 < 0:
@@ -446,7 +450,7 @@ def _physical_chunk(
                     b2 = band_index[n2]
                     if b1 >= b2:
                         band[b1 - b2, b2] += diagonal * weight_table[w, c1] * weight_table[w, c2]
-        if count > 0:
+        if changed:
             _band_cholesky(band, inverse_diagonal)
             factor = band
             reciprocal = inverse_diagonal
@@ -457,6 +461,8 @@ def _physical_chunk(
         nv = 0
         for w in range(count):
             q = vehicle[on[w]]
+            if stiffness[on[w]] + cc * damping[on[w]] == 0.0:
+                continue  # not coupled to the span (a moving force)
             if on_vehicle[q] < 0:
                 on_vehicle[q] = nv
                 vehicles_on[nv] = q
@@ -477,6 +483,8 @@ def _physical_chunk(
             i = on[w]
             slot = on_vehicle[vehicle[i]]
             coupling = stiffness[i] + cc * damping[i]
+            if coupling == 0.0:
+                continue
             for c in range(4):
                 node = node_table[w, c]
                 if node >= 0:

@@ -9,13 +9,13 @@ does differently (coupling, damping layout, initial state, wheel-load routine, s
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.assembly.span import node_positions
+from railbridge.assembly.span import highest_circular_frequency, node_positions
 from railbridge.assembly.system import (
     Contact,
     StepMatrices,
@@ -26,6 +26,7 @@ from railbridge.assembly.system import (
 )
 from railbridge.errors import InputError, SimulationError
 from railbridge.model.scenario import Scenario
+from railbridge.post.guards import time_step_warnings
 from railbridge.post.midspan import midspan_segment_mask
 from railbridge.results.response import Response
 from railbridge.solve.integrators import Houbolt, NewmarkBeta, State, StepRule, WilsonTheta
@@ -146,14 +147,21 @@ def simulate(
     the original program did; the default ``"fast"`` solver (:mod:`railbridge.solve.fast`)
     gives the same numbers in a fraction of the time.
     """
-    form = formulation_for(scenario)
-    if solver == "reference":
-        return run_formulation(form, progress)
-    if solver != "fast":
+    if solver not in ("fast", "reference"):
         raise InputError("solver", solver, "'fast' or 'reference'")
-    from railbridge.solve.fast import run_fast
+    form = formulation_for(scenario)
+    warnings = time_step_warnings(
+        scenario,
+        form.system.circular_frequency,
+        highest_circular_frequency(scenario.span, scenario.gravity),
+    )
+    if solver == "reference":
+        response = run_formulation(form, progress)
+    else:
+        from railbridge.solve.fast import run_fast
 
-    return run_fast(form, progress)
+        response = run_fast(form, progress)
+    return replace(response, warnings=tuple(warnings)) if warnings else response
 
 
 def run_formulation(
