@@ -11,7 +11,13 @@ from railbridge.errors import RailbridgeError
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with one sub-command per module."""
-    from railbridge.cli import presets_command, reproduce_command, run_command, verify_command
+    from railbridge.cli import (
+        presets_command,
+        reproduce_command,
+        run_command,
+        sweep_command,
+        verify_command,
+    )
 
     parser = argparse.ArgumentParser(
         prog="railbridge",
@@ -19,7 +25,7 @@ def build_parser() -> argparse.ArgumentParser:
         "(after Uppal, 1990).",
     )
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (presets_command, run_command, reproduce_command, verify_command):
+    for module in (presets_command, run_command, reproduce_command, sweep_command, verify_command):
         module.register(commands)
     return parser
 
