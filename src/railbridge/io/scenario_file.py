@@ -90,8 +90,47 @@ def _number(field: str, value: Any) -> float:
     return float(value)
 
 
+BEAM_FIELDS = {
+    "length": "length",
+    "flexural_rigidity": "flexural_rigidity",
+    "mass_per_length": "mass_per_length",
+}
+
+
+def _single_beam(section: dict[str, Any]) -> Any:
+    from railbridge.model.loads import single_beam
+
+    allowed = {"type", "name", "segments", "damping_ratio", *BEAM_FIELDS}
+    for key in section:
+        if key not in allowed:
+            raise InputError(f"bridge.{key}", section[key], f"one of {', '.join(sorted(allowed))}")
+    values = {
+        key: to_si(f"bridge.{key}", section.get(key, "(missing)"), dim)
+        for key, dim in BEAM_FIELDS.items()
+    }
+    ratio = section.get("damping_ratio", 0.0)
+    if isinstance(ratio, bool) or not isinstance(ratio, int | float):
+        raise InputError("bridge.damping_ratio", ratio, "a fraction of critical, e.g. 0.02")
+    segments = section.get("segments", 40)
+    try:
+        return single_beam(
+            name=str(section.get("name", "single beam")),
+            damping_ratio=float(ratio),
+            segments=segments,
+            **values,
+        )
+    except InputError as error:
+        raise InputError(
+            f"bridge.{error.field}", section.get(error.field, error.value), error.allowed
+        ) from None
+
+
 def _span(document: Mapping[str, Any]) -> Any:
     section = _section(document, "bridge")
+    if section.get("type") == "single-beam":
+        return _single_beam(section)
+    if "type" in section:
+        raise InputError("bridge.type", section["type"], "'single-beam' or nothing (two chords)")
     table: dict[str, Any] = {}
     if "preset" in section:
         preset = section.pop("preset")
@@ -105,8 +144,63 @@ def _span(document: Mapping[str, Any]) -> Any:
     return span_from_table(table, where="bridge")
 
 
-def _train(document: Mapping[str, Any]) -> Train:
+def _load_model(section: dict[str, Any], gravity: float) -> Train:
+    from railbridge.model.loads import moving_forces, sprung_mass
+
+    kind = section.get("type")
+    if kind == "moving-forces":
+        allowed = {"type", "name", "forces", "spacings"}
+        for key in section:
+            if key not in allowed:
+                raise InputError(
+                    f"train.{key}", section[key], f"one of {', '.join(sorted(allowed))}"
+                )
+        forces = section.get("forces")
+        if not isinstance(forces, list) or not forces:
+            raise InputError("train.forces", forces, "a list of forces, e.g. ['100 kN']")
+        spacings = section.get("spacings", [])
+        if not isinstance(spacings, list):
+            raise InputError("train.spacings", spacings, "a list of lengths")
+        return moving_forces(
+            [to_si(f"train.forces[{i}]", f, "force") for i, f in enumerate(forces)],
+            [to_si(f"train.spacings[{i}]", d, "length") for i, d in enumerate(spacings)],
+            gravity,
+            name=str(section.get("name", "moving forces")),
+        )
+    if kind == "sprung-mass":
+        fields = {
+            "mass": "mass",
+            "stiffness": "stiffness",
+            "damping": "damping",
+            "unsprung_mass": "mass",
+        }
+        allowed = {"type", "name", *fields}
+        for key in section:
+            if key not in allowed:
+                raise InputError(
+                    f"train.{key}", section[key], f"one of {', '.join(sorted(allowed))}"
+                )
+        values = {
+            key: to_si(f"train.{key}", section[key], dim)
+            for key, dim in fields.items()
+            if key in section
+        }
+        for required in ("mass", "stiffness"):
+            if required not in values:
+                raise InputError(f"train.{required}", "(missing)", "a value")
+        try:
+            return sprung_mass(name=str(section.get("name", "sprung mass")), **values)
+        except InputError as error:
+            raise InputError(
+                f"train.{error.field}", section.get(error.field, error.value), error.allowed
+            ) from None
+    raise InputError("train.type", kind, "'moving-forces', 'sprung-mass' or nothing (vehicles)")
+
+
+def _train(document: Mapping[str, Any], gravity: float = STANDARD_GRAVITY) -> Train:
     section = _section(document, "train")
+    if "type" in section:
+        return _load_model(section, gravity)
     keep = None
     table: dict[str, Any] = {}
     if "preset" in section:
@@ -154,8 +248,13 @@ def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
         if key not in SECTIONS:
             raise InputError(key, document[key], f"one of the sections {sorted(SECTIONS)}")
     span = _span(document)
-    train = _train(document)
     run = _section(document, "run")
+    gravity = (
+        to_si("run.gravity", run["gravity"], "acceleration")
+        if "gravity" in run
+        else (STANDARD_GRAVITY)
+    )
+    train = _train(document, gravity)
     for key in run:
         if key not in RUN_FIELDS:
             raise InputError(f"run.{key}", run[key], f"one of {', '.join(sorted(RUN_FIELDS))}")

@@ -29,6 +29,9 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "time": ("[time]", "s"),
     "acceleration": ("[length] / [time] ** 2", "m / s ** 2"),
     "angle": ("", "rad"),
+    "force": ("[force]", "N"),
+    "flexural_rigidity": ("[force] * [length] ** 2", "N * m ** 2"),
+    "mass_per_length": ("[mass] / [length]", "kg / m"),
     "angular_rate": ("1 / [time]", "rad / s"),
 }
 
@@ -48,6 +51,9 @@ EXAMPLES: dict[str, str] = {
     "time": "'1 ms' or '0.001 s'",
     "acceleration": "'386.4 in/s^2' or '9.81 m/s^2'",
     "angle": "'0.001 rad' or '0.05 deg'",
+    "force": "'100 kN' or '22.5 kip'",
+    "flexural_rigidity": "'8e9 N*m^2' or '2.8e12 lbf*in^2'",
+    "mass_per_length": "'10000 kg/m' or '0.05 lbf*s^2/in^2'",
     "angular_rate": "'0.01 rad/s'",
 }
 

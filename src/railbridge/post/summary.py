@@ -11,6 +11,7 @@ the thesis's *left rail* (its first printed column, ``DDISP(5)``, ``CON FOR(5)``
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING
 
@@ -48,9 +49,16 @@ class Summary:
     lift_off: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, object]:
-        """A JSON-ready dictionary; pairs become two-element lists."""
+        """A JSON-ready dictionary; pairs become two-element lists, NaN becomes None (e.g. a
+        factor of the unloaded chord of a single beam)."""
+
+        def clean(value: object) -> object:
+            if isinstance(value, float) and math.isnan(value):
+                return None
+            return value
+
         return {
-            key: list(value) if isinstance(value, tuple) else value
+            key: [clean(item) for item in value] if isinstance(value, tuple) else clean(value)
             for key, value in asdict(self).items()
         }
 

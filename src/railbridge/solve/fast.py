@@ -23,10 +23,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 from numba import njit
 from numpy.typing import NDArray
 
@@ -41,8 +41,6 @@ Progress = Callable[[float], None]
 
 NEWMARK, HOUBOLT, WILSON = 0, 1, 2
 HALF_BANDWIDTH = 6
-#: Up to this many span dofs the static displacements use the dense flexibility matrix.
-DENSE_STATIC_LIMIT = 200
 
 
 # --------------------------------------------------------------------------------------------
@@ -345,6 +343,9 @@ def _physical_chunk(
     nodal_load: Array,
     loads: Array,
     near: Array,
+    static_factor: Array,
+    static_inverse: Array,
+    static_out: Array,
 ) -> int:  # pragma: no cover - compiled
     span_dofs = 2 * n
     vehicles = body_mass.shape[0]
@@ -369,6 +370,7 @@ def _physical_chunk(
     schur = np.zeros((most, most))
     schur_rhs = np.zeros(most)
     first_entry = np.empty(most, dtype=np.int64)
+    static_work = np.empty(size)
     inverse_diagonal = np.empty(size)
     empty_inverse = np.empty(size)
     empty_factor = band0.copy()
@@ -541,9 +543,16 @@ def _physical_chunk(
         _rule_update(
             method, dt, p1, p2, u, v, a, history1, history2, solved, z[step], zd[step], zdd[step]
         )
+        for k in range(size):
+            static_work[k] = 0.0
         for d in range(span_dofs):
             previous_load[d] = f_now[d]
             nodal_load[step, d] = f_now[d]
+            static_work[band_index[d]] = f_now[d]
+        _band_forward(static_factor, static_inverse, static_work, 0)
+        _band_backward(static_factor, static_inverse, static_work)
+        for d in range(span_dofs):
+            static_out[step, d] = static_work[band_index[d]]
         for d in range(dofs):
             if not np.isfinite(z[step, d]):
                 return step
@@ -575,6 +584,7 @@ def _physical_chunk(
     return -1
 
 
+@lru_cache(maxsize=32)
 def _span_band(
     span: Any, gravity: float, cm: float, cc: float, omega: float
 ) -> tuple[Array, Array, IntArray]:
@@ -703,6 +713,11 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
         )
 
     body_inverse = np.linalg.inv(body_matrix)
+    static_factor = _span_band(span, system.gravity, 0.0, 0.0, 0.0)[0].copy()
+    static_inverse = np.empty(static_factor.shape[1])
+    _band_cholesky(static_factor, static_inverse)
+    static_out = np.empty((steps + 1, s))
+    static_out[0] = system.flexibility @ matrices.load[:s]
     z = np.empty((steps + 1, system.dofs))
     zd = np.empty_like(z)
     zdd = np.empty_like(z)
@@ -758,12 +773,15 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
             nodal_load,
             loads,
             near,
+            static_factor,
+            static_inverse,
+            static_out,
         )
         if failed >= 0:
             raise_nonfinite(z[failed], failed * dt)
         if progress is not None:
             progress((stop - 1) / steps)
-    response: Response = build_response(form, z, zd, zdd, nodal_load, loads, near)
+    response: Response = build_response(form, z, zd, zdd, nodal_load, loads, near, static_out)
     return response
 
 
@@ -777,18 +795,23 @@ def raise_nonfinite(row: Array, time: float) -> None:
 
 
 def build_response(
-    form: Any, z: Array, zd: Array, zdd: Array, nodal_load: Array, loads: Array, near: Array
+    form: Any,
+    z: Array,
+    zd: Array,
+    zdd: Array,
+    nodal_load: Array,
+    loads: Array,
+    near: Array,
+    static: Array | None = None,
 ) -> Response:
-    """Assemble the Response from the kernel's histories (static displacements: one banded
-    solve for all steps at once)."""
+    """Assemble the Response from the kernel's histories (the static displacements from the
+    nodal loads by the flexibility matrix, unless the kernel computed them)."""
     system = form.system
     s = system.span_dofs
     steps = z.shape[0] - 1
     vehicles = system.vehicle_count
-    if s <= DENSE_STATIC_LIMIT:
+    if static is None:
         static = nodal_load @ system.flexibility.T
-    else:
-        static = static_band_displacements(system.span, nodal_load)
     return Response(
         scenario=form.scenario,
         time=np.arange(steps + 1, dtype=float) * form.scenario.time_step,
@@ -806,13 +829,3 @@ def build_response(
         wheels=system.wheels,
         report_stride=form.report_stride,
     )
-
-
-def static_band_displacements(span: Any, nodal_load: Array) -> Array:
-    """Static node displacements under ``nodal_load`` (steps × 2n), by the banded stiffness
-    with rotations: ``O(segments)`` per step instead of the dense flexibility's ``O(n²)``."""
-    static, _, band_index = _span_band(span, 9.80665, 0.0, 0.0, 0.0)
-    rhs = np.zeros((static.shape[1], nodal_load.shape[0]))
-    rhs[band_index, :] = nodal_load.T
-    solution = scipy.linalg.solveh_banded(static, rhs, lower=True)
-    return np.asarray(solution[band_index, :].T, dtype=float)
