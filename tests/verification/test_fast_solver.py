@@ -13,7 +13,15 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from railbridge.model import InitialConditions, Integrator, Scenario, Span, Train, VehicleState
+from railbridge.model import (
+    InitialConditions,
+    Integrator,
+    RailProfile,
+    Scenario,
+    Span,
+    Train,
+    VehicleState,
+)
 from railbridge.solve.simulate import simulate
 from tests.conftest import thesis_scenario
 
@@ -69,10 +77,21 @@ def cases(span: Span, train: Train) -> list[tuple[str, Scenario]]:
             replace(base, fidelity="dytmopn-1990", integrator=Integrator("houbolt")),
         ),
         ("legacy low spot", replace(base, fidelity="dytmopn-1990", initial=moving)),
+        (
+            "physical, a 10 mm dip at the approach, damped suspensions, Wilson",
+            replace(
+                base,
+                train=mixed,
+                integrator=Integrator("wilson"),
+                rail_profile=RailProfile(
+                    positions=(-5.0, -1.0, 0.5, 2.0), elevations=(0.0, 0.01, 0.01, 0.0)
+                ),
+            ),
+        ),
     ]
 
 
-@pytest.mark.parametrize("index", range(10))
+@pytest.mark.parametrize("index", range(11))
 def test_fast_equals_reference(open_deck: Span, train2: Train, index: int) -> None:
     _, scenario = cases(open_deck, train2)[index]
     assert_same(scenario)

@@ -31,6 +31,7 @@ from typing import Any
 from railbridge.errors import InputError
 from railbridge.io.builders import span_from_table, train_from_table
 from railbridge.io.units import to_si
+from railbridge.model.irregularity import RailProfile
 from railbridge.model.scenario import (
     STANDARD_GRAVITY,
     InitialConditions,
@@ -41,7 +42,7 @@ from railbridge.model.scenario import (
 from railbridge.model.train import Train
 from railbridge.presets import span_table, train_table
 
-SECTIONS = {"bridge", "train", "run", "initial"}
+SECTIONS = {"bridge", "train", "run", "initial", "rail_profile"}
 RUN_FIELDS = {
     "speed",
     "time_step",
@@ -240,6 +241,27 @@ def _state(table: Any, where: str) -> VehicleState:
     return VehicleState(**values)
 
 
+def _rail_profile(document: Mapping[str, Any]) -> RailProfile:
+    section = _section(document, "rail_profile")
+    if not section:
+        return RailProfile()
+    for key in section:
+        if key not in ("positions", "elevations"):
+            raise InputError(f"rail_profile.{key}", section[key], "positions or elevations")
+    values = {}
+    for key in ("positions", "elevations"):
+        items = section.get(key)
+        if not isinstance(items, list):
+            raise InputError(f"rail_profile.{key}", items, "a list of lengths")
+        values[key] = tuple(
+            to_si(f"rail_profile.{key}[{i}]", item, "length") for i, item in enumerate(items)
+        )
+    try:
+        return RailProfile(**values)
+    except InputError as error:
+        raise error.within("rail_profile") from None
+
+
 def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
     """Build a :class:`Scenario` from a parsed scenario document."""
     if not isinstance(document, Mapping):
@@ -305,9 +327,10 @@ def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
             initial=InitialConditions(vehicles=tuple(states)),
             gravity=gravity,
             run_out=run_out,
+            rail_profile=_rail_profile(document),
         )
     except InputError as error:
-        if error.field.startswith("initial"):
+        if error.field.startswith(("initial", "rail_profile")):
             raise
         raw = run.get(error.field, error.value)
         raise InputError(f"run.{error.field}", raw, error.allowed) from None

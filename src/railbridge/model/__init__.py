@@ -1,5 +1,6 @@
 """The model: frozen descriptions of vehicles, trains, spans and scenarios. No numerics, no I/O."""
 
+from railbridge.model.irregularity import RailProfile
 from railbridge.model.scenario import (
     STANDARD_GRAVITY,
     THESIS_GRAVITY,
@@ -18,6 +19,7 @@ __all__ = [
     "VEHICLE_DOFS",
     "InitialConditions",
     "Integrator",
+    "RailProfile",
     "Scenario",
     "Span",
     "Train",

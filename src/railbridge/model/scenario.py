@@ -8,6 +8,7 @@ from typing import Literal
 
 from railbridge.errors import InputError
 from railbridge.model._checks import finite, non_negative, positive
+from railbridge.model.irregularity import RailProfile
 from railbridge.model.span import Span
 from railbridge.model.train import Train
 
@@ -122,6 +123,8 @@ class Scenario:
     run_out:
         How far the train keeps going after its last axle leaves the span, in span lengths
         (the original program ran on for half a span).
+    rail_profile:
+        Rail irregularity under both rails (smooth by default; physical fidelity only).
     """
 
     span: Span
@@ -133,6 +136,7 @@ class Scenario:
     initial: InitialConditions = field(default_factory=InitialConditions)
     gravity: float = STANDARD_GRAVITY
     run_out: float = 0.5
+    rail_profile: RailProfile = field(default_factory=RailProfile)
 
     def __post_init__(self) -> None:
         if not isinstance(self.span, Span):
@@ -145,6 +149,13 @@ class Scenario:
         non_negative("run_out", self.run_out)
         if self.fidelity not in ("physical", "dytmopn-1990"):
             raise InputError("fidelity", self.fidelity, "'physical' or 'dytmopn-1990'")
+        if self.fidelity == "dytmopn-1990" and not self.rail_profile.is_smooth:
+            raise InputError(
+                "rail_profile",
+                "(given)",
+                "a smooth rail in the dytmopn-1990 fidelity "
+                "(the original program had no irregularities); use fidelity 'physical'",
+            )
         if len(self.initial.vehicles) > len(self.train.vehicles):
             raise InputError(
                 "initial.vehicles",

@@ -21,6 +21,7 @@ The time loop runs in chunks so that progress can be reported between them.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from functools import lru_cache
@@ -245,6 +246,24 @@ def _rule_update(
 
 
 @njit(cache=True, error_model="numpy")
+def _profile_at(x: float, positions: Array, elevations: Array) -> tuple[float, float]:
+    """``r(x)`` and ``r'(x)`` of a piecewise-linear profile, zero outside its points."""
+    count = positions.size
+    if count < 2 or x < positions[0] or x > positions[count - 1]:
+        return 0.0, 0.0
+    low = 0
+    high = count - 1
+    while high - low > 1:
+        middle = (low + high) // 2
+        if positions[middle] <= x:
+            low = middle
+        else:
+            high = middle
+    slope = (elevations[high] - elevations[low]) / (positions[high] - positions[low])
+    return elevations[low] + slope * (x - positions[low]), slope
+
+
+@njit(cache=True, error_model="numpy")
 def _record_loads(
     step: int,
     count: int,
@@ -269,6 +288,7 @@ def _record_loads(
     ls: float,
     loads: Array,
     near: Array,
+    profile_force: Array,
 ) -> None:  # pragma: no cover - compiled
     """Eq. 4.12 for every wheel, and the largest load per rail next to midspan."""
     wheels = distance.size
@@ -276,7 +296,7 @@ def _record_loads(
         base = span_dofs + 3 * vehicle[i]
         s = lever[i, 0] * u[base] + lever[i, 1] * u[base + 1] + lever[i, 2] * u[base + 2]
         sd = lever[i, 0] * v[base] + lever[i, 1] * v[base + 1] + lever[i, 2] * v[base + 2]
-        loads[step, i] = weight[i] + stiffness[i] * s + damping[i] * sd
+        loads[step, i] = weight[i] + stiffness[i] * s + damping[i] * sd - profile_force[i]
     for w in range(count):
         i = on[w]
         nu = 0.0
@@ -346,6 +366,9 @@ def _physical_chunk(
     static_factor: Array,
     static_inverse: Array,
     static_out: Array,
+    profile_x: Array,
+    profile_r: Array,
+    previous_extra: Array,
 ) -> int:  # pragma: no cover - compiled
     span_dofs = 2 * n
     vehicles = body_mass.shape[0]
@@ -371,6 +394,9 @@ def _physical_chunk(
     schur_rhs = np.zeros(most)
     first_entry = np.empty(most, dtype=np.int64)
     static_work = np.empty(size)
+    profile_force = np.zeros(wheels)
+    extra = np.zeros(dofs)
+    irregular = profile_x.size >= 2
     inverse_diagonal = np.empty(size)
     empty_inverse = np.empty(size)
     empty_factor = band0.copy()
@@ -416,6 +442,27 @@ def _physical_chunk(
         for j in range(band.shape[0]):
             for k in range(size):
                 band[j, k] = band0[j, k]
+        if irregular:
+            for d in range(dofs):
+                extra[d] = 0.0
+            for i in range(wheels):
+                height, slope = _profile_at(speed_t - distance[i], profile_x, profile_r)
+                profile_force[i] = stiffness[i] * height + damping[i] * speed * slope
+                base = span_dofs + 3 * vehicle[i]
+                for t in range(3):
+                    extra[base + t] += lever[i, t] * profile_force[i]
+            for w in range(count):
+                i = on[w]
+                for c in range(4):
+                    node = node_table[w, c]
+                    if node >= 0:
+                        extra[node] -= weight_table[w, c] * profile_force[i]
+            for d in range(dofs):
+                load = extra[d]
+                if method == WILSON:
+                    load = previous_extra[d] + p1 * (extra[d] - previous_extra[d])
+                rhs[d] += load
+                previous_extra[d] = extra[d]
         changed = False
         for w in range(count):
             i = on[w]
@@ -580,6 +627,7 @@ def _physical_chunk(
             ls,
             loads,
             near,
+            profile_force,
         )
     return -1
 
@@ -649,6 +697,7 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
     ``steps`` stops the run early (the benchmarks use it to separate set-up from stepping).
     """
     from railbridge.solve.legacy import Dytmopn1990Formulation
+    from railbridge.solve.simulate import profile_terms, wheel_loads
 
     if isinstance(form, Dytmopn1990Formulation):
         from railbridge.solve.fast_legacy import run_fast_legacy
@@ -672,9 +721,17 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
     state = form.initial_state()
     where = contact(system, wheels.positions(0.0, speed))
     matrices = step_matrices(system, where, form.coupling(where))
-    state.acceleration = form.initial_acceleration(state, matrices)
+    profile = scenario.rail_profile
+    previous_extra, force0 = profile_terms(
+        system, where, wheels.positions(0.0, speed), speed, profile
+    )
+    state.acceleration = form.initial_acceleration(
+        state, dataclasses.replace(matrices, load=matrices.load + previous_extra)
+    )
     rule = form.integrator()
-    rule.start(state, matrices.load)
+    rule.start(state, matrices.load + previous_extra)
+    profile_x = np.asarray(profile.positions, dtype=float)
+    profile_r = np.asarray(profile.elevations, dtype=float)
     history0, history1, history2 = (
         state.displacement.copy(),
         np.zeros(system.dofs),
@@ -726,9 +783,7 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
     near = np.empty((steps + 1, 2))
     z[0], zd[0], zdd[0] = state.displacement, state.velocity, state.acceleration
     nodal_load[0] = matrices.load[:s]
-    from railbridge.solve.simulate import wheel_loads
-
-    loads[0] = wheel_loads(system, where, state)
+    loads[0] = wheel_loads(system, where, state, force0)
     near[0] = form.midspan_loads(where, wheels.positions(0.0, speed), state, loads[0])
     previous_load = matrices.load[:s].copy()
     share = np.array([span.chord_share(1), span.chord_share(2)])
@@ -776,6 +831,9 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
             static_factor,
             static_inverse,
             static_out,
+            profile_x,
+            profile_r,
+            previous_extra,
         )
         if failed >= 0:
             raise_nonfinite(z[failed], failed * dt)

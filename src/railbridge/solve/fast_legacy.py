@@ -145,6 +145,7 @@ def _legacy_chunk(
     xc = np.empty(dofs)
     rhs = np.empty(dofs)
     f_now = np.empty(dofs)
+    no_profile = np.zeros(wheels)
     for step in range(start, stop):
         u = history0 if (method == HOUBOLT and step == 1) else z[step - 1]
         v = zd[step - 1]
@@ -242,6 +243,7 @@ def _legacy_chunk(
             ls,
             loads,
             near,
+            no_profile,
         )
         if confor:
             _confor(

@@ -25,6 +25,7 @@ from railbridge.assembly.system import (
     step_matrices,
 )
 from railbridge.errors import InputError, SimulationError
+from railbridge.model.irregularity import RailProfile
 from railbridge.model.scenario import Scenario
 from railbridge.post.guards import time_step_warnings
 from railbridge.post.midspan import midspan_segment_mask
@@ -35,11 +36,31 @@ Array = NDArray[np.float64]
 Progress = Callable[[float], None]
 
 
-def wheel_loads(system: System, where: Contact, state: State) -> Array:
+def profile_terms(
+    system: System, where: Contact, positions: Array, speed: float, profile: RailProfile
+) -> tuple[Array, Array]:
+    """The load a rail profile puts on the system, and each wheel's ``k r + c V r'``.
+
+    With ``s_i = a_iᵀ y - N_iᵀ u - r(x_i)``, the known part ``k_i r + c_i V r'`` acts on the
+    wheel's vehicle through ``a_i`` and, with the opposite sign, on the span through ``N_i``.
+    """
+    wheels = system.wheels
+    kr = wheels.stiffness * profile.elevation(positions)
+    kr += wheels.damping * speed * profile.slope(positions)
+    load = np.zeros(system.dofs)
+    np.add.at(load, system.wheel_dofs(), wheels.lever * kr[:, None])
+    load[: system.span_dofs] -= where.interpolation @ kr[where.wheels]
+    return load, kr
+
+
+def wheel_loads(
+    system: System, where: Contact, state: State, profile_force: Array | None = None
+) -> Array:
     """Every wheel's wheel-rail load, Eq. 4.12 with damping.
 
-    ``F_i = (M_s + M_u) g + k_i s_i + c_i ṡ_i - M_u N_iᵀ ü`` with ``s_i = a_iᵀ y - N_iᵀ u``;
-    a wheel off the span rides on rigid track (``N_i = 0``).
+    ``F_i = (M_s + M_u) g + k_i s_i + c_i ṡ_i - M_u N_iᵀ ü`` with ``s_i = a_iᵀ y - N_iᵀ u``
+    (less ``r(x_i)`` on an irregular rail, whose ``k r + c V r'`` is ``profile_force``); a
+    wheel off the span rides on rigid track (``N_i = 0``).
     """
     wheels = system.wheels
     s = system.span_dofs
@@ -52,6 +73,8 @@ def wheel_loads(system: System, where: Contact, state: State) -> Array:
     loads = wheels.static_loads(system.gravity) + wheels.stiffness * compression
     loads += wheels.damping * rate
     loads[on] -= wheels.unsprung_mass[on] * (where.interpolation.T @ state.acceleration[:s])
+    if profile_force is not None:
+        loads -= profile_force
     return np.asarray(loads, dtype=float)
 
 
@@ -189,17 +212,21 @@ def run_formulation(
     static = np.empty((steps + 1, s))
     midspan = np.empty((steps + 1, 2))
 
+    profile = scenario.rail_profile
     state = form.initial_state()
     positions = wheels.positions(0.0, speed)
     where = contact(system, positions)
     matrices = step_matrices(system, where, form.coupling(where))
-    state.acceleration = form.initial_acceleration(state, matrices)
+    extra, force = profile_terms(system, where, positions, speed, profile)
+    state.acceleration = form.initial_acceleration(
+        state, replace(matrices, load=matrices.load + extra)
+    )
     rule = form.integrator()
-    rule.start(state, matrices.load)
+    rule.start(state, matrices.load + extra)
 
     def record(step: int, where: Contact, positions: Array, load_vector: Array) -> None:
         z[step], zdot[step], zddot[step] = state.displacement, state.velocity, state.acceleration
-        loads[step] = wheel_loads(system, where, state)
+        loads[step] = wheel_loads(system, where, state, force)
         static[step] = system.flexibility @ load_vector[:s]
         midspan[step] = form.midspan_loads(where, positions, state, loads[step])
 
@@ -209,8 +236,13 @@ def run_formulation(
         positions = wheels.positions(step * dt, speed)
         where = contact(system, positions)
         matrices = step_matrices(system, where, form.coupling(where))
+        extra, force = profile_terms(system, where, positions, speed, profile)
         state = rule.step(
-            state, matrices.mass, form.damping(matrices), matrices.stiffness, matrices.load
+            state,
+            matrices.mass,
+            form.damping(matrices),
+            matrices.stiffness,
+            matrices.load + extra,
         )
         if not np.all(np.isfinite(state.displacement)):
             bad = int(np.flatnonzero(~np.isfinite(state.displacement))[0])

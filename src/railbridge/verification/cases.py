@@ -15,6 +15,7 @@ import numpy as np
 
 from railbridge.assembly.span import chord_flexibility, fundamental_circular_frequency
 from railbridge.assembly.system import build_system
+from railbridge.model.irregularity import RailProfile
 from railbridge.model.loads import moving_forces, single_beam, sprung_mass
 from railbridge.model.scenario import Scenario
 from railbridge.model.span import Span
@@ -196,7 +197,14 @@ def sprung_mass_cases() -> list[CaseResult]:
     mass = 2.0e4
     frequency = 2.0  # Hz, of the mass on its spring
     stiffness = mass * (2.0 * np.pi * frequency) ** 2
-    for damping_ratio, label in ((0.0, "undamped"), (0.1, "10 % of critical")):
+    ramp = RailProfile(
+        positions=(0.2 * LENGTH, 0.5 * LENGTH, 2.0 * LENGTH), elevations=(0.0, 0.005, 0.005)
+    )
+    for damping_ratio, label, profile in (
+        (0.0, "undamped", RailProfile()),
+        (0.1, "10 % of critical", RailProfile()),
+        (0.1, "10 % of critical, 5 mm ramp in the rail", ramp),
+    ):
         damping = 2.0 * damping_ratio * np.sqrt(stiffness * mass)
         span = beam(damping_ratio=0.01)
         speed = _speed(0.3)
@@ -208,6 +216,7 @@ def sprung_mass_cases() -> list[CaseResult]:
             time_step=period / STEPS_PER_PERIOD,
             gravity=GRAVITY,
             run_out=0.0,
+            rail_profile=profile,
         )
         response = simulate(scenario)
         midspan_ref, bounce_ref = sprung_mass_modal(
@@ -221,6 +230,7 @@ def sprung_mass_cases() -> list[CaseResult]:
             _damping_per_length(span),
             GRAVITY,
             response.time,
+            profile=profile,
         )
         results.append(
             CaseResult(

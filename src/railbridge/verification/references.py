@@ -17,6 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
+from railbridge.model.irregularity import RailProfile
+
 Array = NDArray[np.float64]
 
 
@@ -109,7 +111,7 @@ def sprung_mass_modal(
     gravity: float,
     times: Array,
     modes: int = 20,
-    profile: tuple[float, float] | None = None,
+    profile: RailProfile | None = None,
 ) -> tuple[Array, Array]:
     """Midspan deflection of the beam and the mass's displacement, while on the beam.
 
@@ -124,8 +126,10 @@ def sprung_mass_modal(
     As in the thesis's model (Eq. 4.12-4.15), the contact velocity in the damper force is
     ``Σ q̇_j sin(jπx/L)``: the convective part ``V ∂w/∂x`` is left out, so that the reference
     solves the same equations as the lumped model in the limit of fine segments and steps.
-    ``profile`` is reserved for rail irregularities (not yet modelled).
+    A rail ``profile`` ``r(x)`` (downward positive) enters the spring as ``z - w - r`` and the
+    damper as ``ż - ẇ - V r'``.
     """
+    rail = profile if profile is not None else RailProfile()
     t_span = (float(times[0]), float(times[-1]))
     j = np.arange(1, modes + 1, dtype=float)
     omegas = (j * np.pi / length) ** 2 * np.sqrt(flexural_rigidity / mass_per_length)
@@ -138,8 +142,8 @@ def sprung_mass_modal(
         z, dz = state[2 * modes], state[2 * modes + 1]
         x = speed * time
         shapes = np.sin(j * np.pi * x / length)
-        w = shapes @ q
-        dw = shapes @ dq
+        w = shapes @ q + float(rail.elevation(np.array([x]))[0])
+        dw = shapes @ dq + speed * float(rail.slope(np.array([x]))[0])
         spring = stiffness * (z - w) + damping * (dz - dw)
         ddq = 2.0 / (mass_per_length * length) * (mass * g + spring) * shapes
         ddq -= 2.0 * zetas * omegas * dq + omegas**2 * q
