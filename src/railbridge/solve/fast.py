@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from railbridge.assembly.span import node_mass, node_positions
+from railbridge.assembly.span import node_mass
 from railbridge.assembly.system import contact, step_matrices
 from railbridge.errors import SimulationError
 from railbridge.results.response import Response
@@ -691,47 +691,58 @@ def _chunks(steps: int) -> list[tuple[int, int]]:
     return [(start, min(steps + 1, start + size)) for start in range(1, steps + 1, size)]
 
 
-def run_fast(form: Any, progress: Progress | None = None, steps: int | None = None) -> Response:
-    """Run ``form`` (a formulation of :mod:`railbridge.solve.simulate`) with the fast solver.
+@dataclasses.dataclass
+class Start:
+    """What both compiled loops need before their first step, built as the reference loop
+    builds it: the initial state and acceleration, the step rule's history, its effective
+    coefficients, and the history arrays with their step-0 rows filled in."""
 
-    ``steps`` stops the run early (the benchmarks use it to separate set-up from stepping).
-    """
-    from railbridge.solve.legacy import Dytmopn1990Formulation
+    scenario: Any
+    system: Any
+    steps: int
+    dt: float
+    method: int
+    p1: float
+    p2: float
+    cm: float
+    cc: float
+    matrices: Any
+    extra: Array
+    history0: Array
+    history1: Array
+    history2: Array
+    z: Array
+    zd: Array
+    zdd: Array
+    nodal_load: Array
+    loads: Array
+    near: Array
+
+
+def prepare(form: Any, steps: int | None = None) -> Start:
+    """The :class:`Start` of ``form`` (``steps`` stops the run early)."""
     from railbridge.solve.simulate import profile_terms, wheel_loads
 
-    if isinstance(form, Dytmopn1990Formulation):
-        from railbridge.solve.fast_legacy import run_fast_legacy
-
-        legacy: Response = run_fast_legacy(form, progress, steps)
-        return legacy
     scenario = form.scenario
     system = form.system
-    span = system.span
     wheels = system.wheels
     s = system.span_dofs
-    vehicles = system.vehicle_count
-    steps = form.step_count() if steps is None else min(steps, form.step_count())
+    total = form.step_count() if steps is None else min(steps, form.step_count())
     dt = scenario.time_step
     speed = scenario.speed
     spec = scenario.integrator
     method = {"newmark": NEWMARK, "houbolt": HOUBOLT, "wilson": WILSON}[spec.method]
     p1, p2 = (spec.beta, spec.gamma) if method == NEWMARK else (spec.theta, 0.0)
-
-    # Initial state, exactly as the reference loop builds it.
     state = form.initial_state()
-    where = contact(system, wheels.positions(0.0, speed))
+    positions = wheels.positions(0.0, speed)
+    where = contact(system, positions)
     matrices = step_matrices(system, where, form.coupling(where))
-    profile = scenario.rail_profile
-    previous_extra, force0 = profile_terms(
-        system, where, wheels.positions(0.0, speed), speed, profile
-    )
+    extra, force = profile_terms(system, where, positions, speed, scenario.rail_profile)
     state.acceleration = form.initial_acceleration(
-        state, dataclasses.replace(matrices, load=matrices.load + previous_extra)
+        state, dataclasses.replace(matrices, load=matrices.load + extra)
     )
     rule = form.integrator()
-    rule.start(state, matrices.load + previous_extra)
-    profile_x = np.asarray(profile.positions, dtype=float)
-    profile_r = np.asarray(profile.elevations, dtype=float)
+    rule.start(state, matrices.load + extra)
     history0, history1, history2 = (
         state.displacement.copy(),
         np.zeros(system.dofs),
@@ -739,8 +750,6 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
     )
     if method == HOUBOLT:
         history0, history1, history2 = (np.array(h, dtype=float) for h in rule.history)
-
-    # Effective coefficients of the rule (the same at every step).
     scratch = np.zeros(system.dofs)
     cm, cc = _rule_vectors(
         method,
@@ -755,6 +764,72 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
         np.zeros(system.dofs),
         np.zeros(system.dofs),
     )
+    z = np.empty((total + 1, system.dofs))
+    zd = np.empty_like(z)
+    zdd = np.empty_like(z)
+    nodal_load = np.empty((total + 1, s))
+    loads = np.empty((total + 1, wheels.count))
+    near = np.empty((total + 1, 2))
+    z[0], zd[0], zdd[0] = state.displacement, state.velocity, state.acceleration
+    nodal_load[0] = matrices.load[:s]
+    loads[0] = wheel_loads(system, where, state, force)
+    near[0] = form.midspan_loads(where, positions, state, loads[0])
+    return Start(
+        scenario,
+        system,
+        total,
+        dt,
+        method,
+        p1,
+        p2,
+        cm,
+        cc,
+        matrices,
+        extra,
+        history0,
+        history1,
+        history2,
+        z,
+        zd,
+        zdd,
+        nodal_load,
+        loads,
+        near,
+    )
+
+
+def run_fast(form: Any, progress: Progress | None = None, steps: int | None = None) -> Response:
+    """Run ``form`` (a formulation of :mod:`railbridge.solve.simulate`) with the fast solver.
+
+    ``steps`` stops the run early (the benchmarks use it to separate set-up from stepping).
+    """
+    from railbridge.solve.legacy import Dytmopn1990Formulation
+    from railbridge.solve.simulate import response_from_histories
+
+    if isinstance(form, Dytmopn1990Formulation):
+        from railbridge.solve.fast_legacy import run_fast_legacy
+
+        legacy: Response = run_fast_legacy(form, progress, steps)
+        return legacy
+    begin = prepare(form, steps)
+    scenario, system, steps = begin.scenario, begin.system, begin.steps
+    span, wheels, s = system.span, system.wheels, system.span_dofs
+    vehicles = system.vehicle_count
+    dt, speed, method, p1, p2 = begin.dt, scenario.speed, begin.method, begin.p1, begin.p2
+    cm, cc = begin.cm, begin.cc
+    z, zd, zdd, nodal_load, loads, near = (
+        begin.z,
+        begin.zd,
+        begin.zdd,
+        begin.nodal_load,
+        begin.loads,
+        begin.near,
+    )
+    profile = scenario.rail_profile
+    profile_x = np.asarray(profile.positions, dtype=float)
+    profile_r = np.asarray(profile.elevations, dtype=float)
+    previous_extra = begin.extra.copy()
+    history0, history1, history2 = begin.history0, begin.history1, begin.history2
     omega = system.circular_frequency
     _, band0, band_index = _span_band(span, system.gravity, cm, cc, omega)
     nodal = np.full(s, node_mass(span, system.gravity))
@@ -774,18 +849,8 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
     static_inverse = np.empty(static_factor.shape[1])
     _band_cholesky(static_factor, static_inverse)
     static_out = np.empty((steps + 1, s))
-    static_out[0] = system.flexibility @ matrices.load[:s]
-    z = np.empty((steps + 1, system.dofs))
-    zd = np.empty_like(z)
-    zdd = np.empty_like(z)
-    nodal_load = np.empty((steps + 1, s))
-    loads = np.empty((steps + 1, wheels.count))
-    near = np.empty((steps + 1, 2))
-    z[0], zd[0], zdd[0] = state.displacement, state.velocity, state.acceleration
-    nodal_load[0] = matrices.load[:s]
-    loads[0] = wheel_loads(system, where, state, force0)
-    near[0] = form.midspan_loads(where, wheels.positions(0.0, speed), state, loads[0])
-    previous_load = matrices.load[:s].copy()
+    static_out[0] = system.flexibility @ begin.matrices.load[:s]
+    previous_load = begin.matrices.load[:s].copy()
     share = np.array([span.chord_share(1), span.chord_share(2)])
     weight = wheels.static_loads(system.gravity)
     for start, stop in _chunks(steps):
@@ -839,7 +904,7 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
             raise_nonfinite(z[failed], failed * dt)
         if progress is not None:
             progress((stop - 1) / steps)
-    response: Response = build_response(form, z, zd, zdd, nodal_load, loads, near, static_out)
+    response: Response = response_from_histories(form, z, zd, zdd, static_out, loads, near)
     return response
 
 
@@ -849,41 +914,4 @@ def raise_nonfinite(row: Array, time: float) -> None:
     raise SimulationError(
         f"the solution became non-finite at t = {time:.6g} s in degree of freedom {bad}; "
         "reduce the time step or check the input"
-    )
-
-
-def build_response(
-    form: Any,
-    z: Array,
-    zd: Array,
-    zdd: Array,
-    nodal_load: Array,
-    loads: Array,
-    near: Array,
-    static: Array | None = None,
-) -> Response:
-    """Assemble the Response from the kernel's histories (the static displacements from the
-    nodal loads by the flexibility matrix, unless the kernel computed them)."""
-    system = form.system
-    s = system.span_dofs
-    steps = z.shape[0] - 1
-    vehicles = system.vehicle_count
-    if static is None:
-        static = nodal_load @ system.flexibility.T
-    return Response(
-        scenario=form.scenario,
-        time=np.arange(steps + 1, dtype=float) * form.scenario.time_step,
-        node_positions=node_positions(system.span),
-        displacement=z[:, :s],
-        velocity=zd[:, :s],
-        acceleration=zdd[:, :s],
-        vehicle_displacement=z[:, s:].reshape(steps + 1, vehicles, 3),
-        vehicle_velocity=zd[:, s:].reshape(steps + 1, vehicles, 3),
-        vehicle_acceleration=zdd[:, s:].reshape(steps + 1, vehicles, 3),
-        wheel_load=loads,
-        static_displacement=static,
-        midspan_wheel_load=near,
-        fundamental_frequency=system.circular_frequency / (2.0 * np.pi),
-        wheels=system.wheels,
-        report_stride=form.report_stride,
     )

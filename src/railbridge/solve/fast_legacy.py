@@ -16,10 +16,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from railbridge.assembly.system import contact, step_matrices
 from railbridge.solve.fast import (
     HOUBOLT,
-    NEWMARK,
     WILSON,
     IntArray,
     Progress,
@@ -28,11 +26,11 @@ from railbridge.solve.fast import (
     _rule_update,
     _rule_vectors,
     _wheel_geometry,
-    build_response,
+    prepare,
     raise_nonfinite,
 )
 from railbridge.solve.legacy import WHEELS_PER_VEHICLE
-from railbridge.solve.simulate import wheel_loads
+from railbridge.solve.simulate import response_from_histories
 
 Array = NDArray[np.float64]
 
@@ -270,59 +268,23 @@ def _legacy_chunk(
 
 def run_fast_legacy(form: Any, progress: Progress | None = None, steps: int | None = None) -> Any:
     """Run a :class:`~railbridge.solve.legacy.Dytmopn1990Formulation` with the dense kernel."""
-    scenario = form.scenario
-    system = form.system
-    span = system.span
-    wheels = system.wheels
-    s = system.span_dofs
-    steps = form.step_count() if steps is None else min(steps, form.step_count())
-    dt = scenario.time_step
-    speed = scenario.speed
-    spec = scenario.integrator
-    method = {"newmark": NEWMARK, "houbolt": HOUBOLT, "wilson": WILSON}[spec.method]
-    p1, p2 = (spec.beta, spec.gamma) if method == NEWMARK else (spec.theta, 0.0)
-
-    state = form.initial_state()
-    where = contact(system, wheels.positions(0.0, speed))
-    matrices = step_matrices(system, where, form.coupling(where))
-    state.acceleration = form.initial_acceleration(state, matrices)
-    rule = form.integrator()
-    rule.start(state, matrices.load)
-    history0, history1, history2 = (
-        state.displacement.copy(),
-        np.zeros(system.dofs),
-        np.zeros(system.dofs),
+    begin = prepare(form, steps)
+    scenario, system, steps = begin.scenario, begin.system, begin.steps
+    span, wheels = system.span, system.wheels
+    dt, speed, method, p1, p2 = begin.dt, scenario.speed, begin.method, begin.p1, begin.p2
+    cm, cc, matrices = begin.cm, begin.cc, begin.matrices
+    z, zd, zdd, nodal_load, loads, near = (
+        begin.z,
+        begin.zd,
+        begin.zdd,
+        begin.nodal_load,
+        begin.loads,
+        begin.near,
     )
-    if method == HOUBOLT:
-        history0, history1, history2 = (np.array(h, dtype=float) for h in rule.history)
-
-    scratch = np.zeros(system.dofs)
-    cm, cc = _rule_vectors(
-        method,
-        dt,
-        p1,
-        p2,
-        scratch,
-        scratch,
-        scratch,
-        scratch,
-        scratch,
-        np.zeros(system.dofs),
-        np.zeros(system.dofs),
-    )
+    history0, history1, history2 = begin.history0, begin.history1, begin.history2
     damping = form.damping(matrices)
     effective0 = system.stiffness + cm * np.diag(system.mass) + cc * damping
 
-    z = np.empty((steps + 1, system.dofs))
-    zd = np.empty_like(z)
-    zdd = np.empty_like(z)
-    nodal_load = np.empty((steps + 1, s))
-    loads = np.empty((steps + 1, wheels.count))
-    near = np.empty((steps + 1, 2))
-    z[0], zd[0], zdd[0] = state.displacement, state.velocity, state.acceleration
-    nodal_load[0] = matrices.load[:s]
-    loads[0] = wheel_loads(system, where, state)
-    near[0] = form.midspan_loads(where, wheels.positions(0.0, speed), state, loads[0])
     previous_load = matrices.load.copy()
     share = np.array([span.chord_share(1), span.chord_share(2)])
     levers = wheels.lever.reshape(-1, WHEELS_PER_VEHICLE, 3).copy()
@@ -372,4 +334,4 @@ def run_fast_legacy(form: Any, progress: Progress | None = None, steps: int | No
             raise_nonfinite(z[failed], failed * dt)
         if progress is not None:
             progress((stop - 1) / steps)
-    return build_response(form, z, zd, zdd, nodal_load, loads, near)
+    return response_from_histories(form, z, zd, zdd, nodal_load @ system.flexibility.T, loads, near)

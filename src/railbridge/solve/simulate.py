@@ -199,12 +199,10 @@ def run_formulation(
     system = form.system
     wheels = system.wheels
     s = system.span_dofs
-    vehicles = system.vehicle_count
     steps = form.step_count() if steps is None else min(steps, form.step_count())
     dt = scenario.time_step
     speed = scenario.speed
 
-    time = np.arange(steps + 1, dtype=float) * dt
     z = np.empty((steps + 1, system.dofs))
     zdot = np.empty_like(z)
     zddot = np.empty_like(z)
@@ -256,9 +254,26 @@ def run_formulation(
     if progress is not None:
         progress(1.0)
 
+    return response_from_histories(form, z, zdot, zddot, static, loads, midspan)
+
+
+def response_from_histories(
+    form: Formulation,
+    z: Array,
+    zdot: Array,
+    zddot: Array,
+    static: Array,
+    loads: Array,
+    midspan: Array,
+) -> Response:
+    """The :class:`Response` of a run from its histories of ``z = [u; y]`` (rows: steps)."""
+    system = form.system
+    s = system.span_dofs
+    steps = z.shape[0] - 1
+    vehicles = system.vehicle_count
     return Response(
-        scenario=scenario,
-        time=time,
+        scenario=form.scenario,
+        time=np.arange(steps + 1, dtype=float) * form.scenario.time_step,
         node_positions=node_positions(system.span),
         displacement=z[:, :s],
         velocity=zdot[:, :s],
@@ -270,6 +285,6 @@ def run_formulation(
         static_displacement=static,
         midspan_wheel_load=midspan,
         fundamental_frequency=system.circular_frequency / (2.0 * np.pi),
-        wheels=wheels,
+        wheels=system.wheels,
         report_stride=form.report_stride,
     )

@@ -1,5 +1,0 @@
-"""Results: the Response container of one run."""
-
-from railbridge.results.response import Response
-
-__all__ = ["Response"]
