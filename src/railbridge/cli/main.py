@@ -12,6 +12,7 @@ from railbridge.errors import RailbridgeError
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with one sub-command per module."""
     from railbridge.cli import (
+        field_command,
         presets_command,
         reproduce_command,
         run_command,
@@ -25,7 +26,14 @@ def build_parser() -> argparse.ArgumentParser:
         "(after Uppal, 1990).",
     )
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (presets_command, run_command, reproduce_command, sweep_command, verify_command):
+    for module in (
+        presets_command,
+        run_command,
+        reproduce_command,
+        sweep_command,
+        verify_command,
+        field_command,
+    ):
         module.register(commands)
     return parser
 

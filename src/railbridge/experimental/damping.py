@@ -1,0 +1,61 @@
+"""Damping and frequency from free vibration (thesis Section 3.7.4.1, Eq. 3.3-3.4)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.signal import find_peaks
+
+from railbridge.errors import InputError
+
+
+def beam_frequency(
+    mode: int,
+    length: float,
+    elastic_modulus: float,
+    moment_of_inertia: float,
+    weight_per_length: float,
+    gravity: float,
+) -> float:
+    """Eq. 3.3: ``f_n = (n²π / 2L²) √(E I g / w)`` (Hz) of a simply supported chord."""
+    return (mode**2 * math.pi / (2.0 * length**2)) * math.sqrt(
+        elastic_modulus * moment_of_inertia * gravity / weight_per_length
+    )
+
+
+def logarithmic_decrement_damping(signal: ArrayLike, time_step: float) -> tuple[float, float]:
+    """Damping ratio and frequency of a free-vibration record (Eq. 3.4 a-d).
+
+    The peak-to-trough heights ``U_1 ... U_n`` of successive cycles (insensitive to a zero
+    offset of the channel) give ``δ = ln(U_1/U_n)/(n - 1)`` and ``ξ = δ / √(4π² + δ²)``
+    (``≈ δ/2π``, Eq. 3.4 a); the frequency is the reciprocal of the mean period between
+    peaks (Eq. 3.4 b).
+    """
+    x = np.asarray(signal, dtype=float)
+    peaks, _ = find_peaks(x)
+    troughs, _ = find_peaks(-x)
+    heights = []
+    used = []
+    for peak in peaks:
+        following = troughs[troughs > peak]
+        if following.size:
+            heights.append(x[peak] - x[following[0]])
+            used.append(peak)
+    if len(heights) < 3:
+        raise InputError("signal", f"{len(heights)} cycles", "a free vibration of 3 or more cycles")
+    cycles = len(heights) - 1
+    delta = math.log(heights[0] / heights[-1]) / cycles
+    ratio = delta / math.sqrt(4.0 * math.pi**2 + delta**2)
+    period = (used[-1] - used[0]) * time_step / cycles
+    return ratio, 1.0 / period
+
+
+def dominant_frequency(signal: ArrayLike, time_step: float) -> float:
+    """The frequency (Hz) of the largest peak of the amplitude spectrum (Hann window)."""
+    x = np.asarray(signal, dtype=float)
+    x = (x - x.mean()) * np.hanning(x.size)
+    spectrum = np.abs(np.fft.rfft(x, n=8 * x.size))
+    frequencies = np.fft.rfftfreq(8 * x.size, d=time_step)
+    return float(frequencies[1 + int(np.argmax(spectrum[1:]))])

@@ -1,0 +1,111 @@
+"""Field-test tables regenerated from the thesis's text (``railbridge field reproduce``).
+
+Tolerance: the rounding of the printed values, i.e. half a unit of their last printed digit,
+plus the effect of the rounding of the inputs (e.g. a deflection printed to 0.01 mm changes a
+stiffness by up to 0.2 %). Four printed values are not reproduced; each is named below with
+the reason (docs/field.md).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from railbridge.experimental.calibration import (
+    kerr_shenton_fit,
+    modulus_from_stiffness,
+    talbot_track_modulus,
+)
+from railbridge.experimental.damping import (
+    beam_frequency,
+    dominant_frequency,
+    logarithmic_decrement_damping,
+)
+from railbridge.experimental.tables import FieldRow, not_regenerated, reproduce_field
+
+ROWS = reproduce_field()
+MISPRINTS = {
+    ("3.2", "BDB approach", "stiffness"),  # 82.90 fits 9.72 mm; Table 3.9 fits 9.78 mm
+    ("3.13", "standard deviation", "left rail"),  # 5.48 from the printed values, 5.50 printed
+    ("5.3", "20 mph", "Talbot, 33 in"),  # Eq. 5.1 gives 1.15; 1.13 printed
+    ("5.6", "S2, 50 mph", "net displacement"),  # 8.08 - 1.88 = 6.20; 6.22 printed
+    ("5.6", "S2, 50 mph", "stress"),  # follows the 6.22
+}
+TOLERANCE = {  # (absolute, relative)
+    "3.2": (0.0, 2.5e-3),
+    "3.9": (0.0, 1.0e-3),
+    "3.13": (0.005, 0.0),
+    "3.14": (0.005, 0.0),
+    "5.3": (0.005, 0.0),
+    "5.6": (0.05, 0.0),
+}
+
+
+def decimals(row: FieldRow) -> float:
+    """One printed decimal for the thesis's combined statistics and 10.9, 5.7 (Table 3.13)."""
+    if row.case.startswith("combined") or row.thesis in (10.9, 5.7):
+        return 0.05
+    return 0.0
+
+
+@pytest.mark.parametrize("row", ROWS, ids=lambda r: f"{r.table} {r.case} {r.column}")
+def test_field_table_value(row: FieldRow) -> None:
+    if (row.table, row.case, row.column) in MISPRINTS:
+        assert abs(row.railbridge - row.thesis) > 0.005, "a listed misprint now matches"
+        return
+    absolute, relative = TOLERANCE[row.table]
+    allowed = max(absolute, decimals(row)) + relative * abs(row.thesis)
+    assert abs(row.railbridge - row.thesis) <= allowed + 1e-9
+
+
+def test_every_other_table_says_why() -> None:
+    reasons = not_regenerated()
+    for table in ("3.1", "3.10", "3.12, 5.1", "5.2", "5.7-5.11"):
+        assert reasons[table]
+
+
+def test_eq_3_1_and_3_2() -> None:
+    # Eq. 3.1 with c = 48 is the simple-span midpoint deflection P L^3 / 48 E I: invert it.
+    assert modulus_from_stiffness(48.0 * 2.0e11 * 1e-4 / 8.0, 2.0, 1e-4, 48.0) == pytest.approx(
+        2.0e11
+    )
+    # Eq. 3.2 is homogeneous: K scales with (P/w)^(4/3) and EI^(-1/3).
+    base = talbot_track_modulus(1.0e5, 0.01, 2.0e6)
+    assert talbot_track_modulus(2.0e5, 0.01, 2.0e6) == pytest.approx(base * 2 ** (4 / 3))
+    assert talbot_track_modulus(1.0e5, 0.01, 16.0e6) == pytest.approx(base / 2.0)
+
+
+def test_kerr_shenton_recovers_a_bilinear_track() -> None:
+    # Points on two lines with slopes s0 (to w0 = 2 mm) and s1 > s0 beyond: the fit must
+    # find w0 and moduli that correspond to the two slopes through Talbot's formula.
+    s0, s1, w0, ei = 2.0e7, 8.0e7, 0.002, 2.0e6
+    w = [0.0005 * i for i in range(1, 13)]
+    p = [s0 * x if x <= w0 else s0 * w0 + s1 * (x - w0) for x in w]
+    fit = kerr_shenton_fit(p, w, ei)
+    assert fit.w0 == pytest.approx(w0)
+    assert fit.k0 == pytest.approx(0.25 * (s0**4 / ei) ** (1 / 3), rel=1e-9)
+    assert fit.k1 == pytest.approx(0.25 * (s1**4 / ei) ** (1 / 3), rel=1e-9)
+
+
+def test_damping_and_frequency_from_a_decaying_record() -> None:
+    # A damped free vibration x = e^(-ξωt) cos(ω_d t) with ξ = 6.2 %, f = 28.7 Hz (span S2),
+    # sampled at 1 kHz: the logarithmic decrement returns ξ within 1 % (peak sampling) and the
+    # spectrum the damped frequency within 0.3 Hz (the spectral resolution of 0.5 s).
+    import numpy as np
+
+    dt, xi, f = 0.001, 0.062, 28.7
+    t = np.arange(0.0, 0.5, dt)
+    omega = 2 * np.pi * f
+    x = np.exp(-xi * omega * t) * np.cos(omega * np.sqrt(1 - xi**2) * t)
+    ratio, frequency = logarithmic_decrement_damping(x[:200], dt)
+    assert ratio == pytest.approx(xi, rel=0.01)
+    assert frequency == pytest.approx(f * np.sqrt(1 - xi**2), rel=0.01)
+    assert dominant_frequency(x, dt) == pytest.approx(f * np.sqrt(1 - xi**2), abs=0.3)
+
+
+def test_eq_3_3_is_beam_theory() -> None:
+    # f1 = (pi / 2 L^2) sqrt(E I g / w) is (pi/L)^2 sqrt(EI/m) / (2 pi) with m = w/g.
+    import math
+
+    length, e, i, g, w = 3.5, 1.1e10, 3.0e-3, 9.81, 2.0e4
+    expected = (math.pi / length) ** 2 * math.sqrt(e * i / (w / g)) / (2 * math.pi)
+    assert beam_frequency(1, length, e, i, w, g) == pytest.approx(expected)
