@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
+from pathlib import Path
 from typing import Any
 
 from railbridge.experimental.tables import not_regenerated, reproduce_field
@@ -11,7 +13,9 @@ from railbridge.experimental.tables import not_regenerated, reproduce_field
 
 def register(commands: Any) -> None:
     """Add the sub-command and its own sub-commands."""
-    parser = commands.add_parser("field", help="field-test tables of thesis Chapters 3 and 5")
+    parser = commands.add_parser(
+        "field", help="field tests of thesis Chapters 3 and 5: tables, records, reduction"
+    )
     actions = parser.add_subparsers(dest="action", required=True, metavar="ACTION")
     reproduce = actions.add_parser(
         "reproduce",
@@ -19,6 +23,29 @@ def register(commands: Any) -> None:
     )
     reproduce.add_argument("--json", action="store_true", help='print {"rows": [...]}')
     reproduce.set_defaults(handler=handle_reproduce)
+    reduce = actions.add_parser("reduce", help="reduce a train-pass record to DLF, damping, ...")
+    reduce.add_argument("record", help="record CSV: time (s), then channels in mV")
+    reduce.add_argument("--channels", required=True, help="channel map CSV")
+    reduce.add_argument("--train", required=True, help="train preset of the run")
+    reduce.add_argument("--speed", required=True, help='train speed, e.g. "30 mph"')
+    reduce.add_argument("--bridge", default="uppal1990-open-deck-s2", help="span preset")
+    reduce.add_argument("--entry-time", default="0 s", help="when the first axle reaches the span")
+    reduce.add_argument("--rate", type=float, help="expected sampling rate (Hz), checked")
+    reduce.add_argument("--gravity", default="9.80665 m/s^2", help="g for static wheel loads")
+    reduce.add_argument("--out", default="field-out", help="output folder")
+    reduce.set_defaults(handler=handle_reduce)
+    synthesize = actions.add_parser(
+        "synthesize", help="write a synthetic record of a simulated run, with its truth"
+    )
+    synthesize.add_argument("--train", default="uppal1990-test-train-2")
+    synthesize.add_argument("--bridge", default="uppal1990-open-deck-s2")
+    synthesize.add_argument("--speed", default="30 mph")
+    synthesize.add_argument("--noise", type=float, default=0.005, help="fraction of full scale")
+    synthesize.add_argument("--offset", type=float, default=0.0, help="zero offset (mV)")
+    synthesize.add_argument("--drift", help="channel to give a linear drift")
+    synthesize.add_argument("--dead", help="channel to make dead")
+    synthesize.add_argument("--out", default="synthetic-record", help="output folder")
+    synthesize.set_defaults(handler=handle_synthesize)
 
 
 def handle_reproduce(arguments: argparse.Namespace) -> int:
@@ -45,4 +72,60 @@ def handle_reproduce(arguments: argparse.Namespace) -> int:
     print("\nNot regenerated:")
     for table, reason in not_regenerated().items():
         print(f"  Table {table}: {reason}")
+    return 0
+
+
+def handle_reduce(arguments: argparse.Namespace) -> int:
+    """Reduce a record; write the tables; print the problems, one line each."""
+    from railbridge.experimental.records import read_channel_map, read_record
+    from railbridge.experimental.reduce import reduce_record, write_reduction
+    from railbridge.io.units import to_si
+    from railbridge.presets import load_span, load_train
+
+    channels = read_channel_map(arguments.channels)
+    record = read_record(arguments.record, rate=arguments.rate)
+    train = load_train(arguments.train)
+    span = load_span(arguments.bridge)
+    result = reduce_record(
+        record,
+        channels,
+        train,
+        speed=to_si("--speed", arguments.speed, "speed"),
+        gravity=to_si("--gravity", arguments.gravity, "acceleration"),
+        span_length=span.length,
+        entry_time=to_si("--entry-time", arguments.entry_time, "time"),
+    )
+    written = write_reduction(result, Path(arguments.out))
+    for line in result.problems:
+        print(f"railbridge: warning: {line}", file=sys.stderr)
+    print(
+        f"{len(result.wheels)} wheel loads and {len(result.channels)} channels reduced; "
+        f"wrote {', '.join(str(p) for p in written)}"
+    )
+    return 0
+
+
+def handle_synthesize(arguments: argparse.Namespace) -> int:
+    """Write record.csv, channels.csv and truth.json."""
+    from railbridge.experimental.synthetic import synthetic_record, write_synthetic
+    from railbridge.io.units import to_si
+    from railbridge.model.scenario import Scenario
+    from railbridge.presets import load_span, load_train
+
+    span = load_span(arguments.bridge)
+    scenario = Scenario(
+        span=span,
+        train=load_train(arguments.train),
+        speed=to_si("--speed", arguments.speed, "speed"),
+    )
+    synthetic = synthetic_record(
+        scenario,
+        gauge_position=0.5 * span.length - 0.5 * span.segment_length,
+        noise=arguments.noise,
+        offset_mv=arguments.offset,
+        drift_channel=arguments.drift,
+        dead_channel=arguments.dead,
+    )
+    for path in write_synthetic(synthetic, Path(arguments.out)):
+        print(f"wrote {path}")
     return 0

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.signal import find_peaks
+from scipy.signal import butter, filtfilt, find_peaks
 
 from railbridge.errors import InputError
 
@@ -52,10 +52,37 @@ def logarithmic_decrement_damping(signal: ArrayLike, time_step: float) -> tuple[
     return ratio, 1.0 / period
 
 
-def dominant_frequency(signal: ArrayLike, time_step: float) -> float:
-    """The frequency (Hz) of the largest peak of the amplitude spectrum (Hann window)."""
+def dominant_frequency(signal: ArrayLike, time_step: float, highest: float | None = None) -> float:
+    """The frequency (Hz) of the largest peak of the amplitude spectrum (Hann window),
+    optionally looking only below ``highest`` Hz."""
     x = np.asarray(signal, dtype=float)
     x = (x - x.mean()) * np.hanning(x.size)
     spectrum = np.abs(np.fft.rfft(x, n=8 * x.size))
     frequencies = np.fft.rfftfreq(8 * x.size, d=time_step)
-    return float(frequencies[1 + int(np.argmax(spectrum[1:]))])
+    usable = frequencies > 0.0
+    if highest is not None:
+        usable &= frequencies <= highest
+    index = np.flatnonzero(usable)[int(np.argmax(spectrum[usable]))]
+    return float(frequencies[index])
+
+
+def fundamental_damping(
+    signal: ArrayLike, time_step: float, highest: float = 60.0, cycles: int = 6
+) -> tuple[float, float]:
+    """Damping ratio and frequency of the fundamental mode in a free-vibration record.
+
+    The fundamental is the largest spectral peak below ``highest`` Hz; the record is
+    band-passed around it (0.6 to 1.6 times, zero-phase Butterworth, so that noise and the
+    higher modes, which a lumped span keeps ringing, do not make false peaks) and its first
+    ``cycles`` cycles are reduced by :func:`logarithmic_decrement_damping`.
+    """
+    x = np.asarray(signal, dtype=float)
+    frequency = dominant_frequency(x, time_step, highest)
+    nyquist = 0.5 / time_step
+    low, high = 0.6 * frequency / nyquist, min(1.6 * frequency / nyquist, 0.99)
+    b, a = butter(2, [low, high], btype="bandpass")
+    filtered = filtfilt(b, a, x)
+    # Skip the filter's start-up (one period) and keep the requested cycles.
+    period = round(1.0 / (frequency * time_step))
+    window = filtered[period : period * (cycles + 2)]
+    return logarithmic_decrement_damping(window, time_step)

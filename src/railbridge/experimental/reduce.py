@@ -1,0 +1,194 @@
+"""Reduce a train-pass record to the thesis's engineering numbers (Section 3.7).
+
+Per load channel, the load of each wheel is the peak of the channel within the window in
+which that wheel is nearest the gauge (the train's axle layout and speed give each wheel's
+passing time); its DLF is that peak over the wheel's static load (Section 3.7.2.1). Per
+displacement channel: the maximum and minimum (the minimum before the train arrives is the
+zero; a rigid-body movement shows as a residual after it leaves). Per acceleration channel:
+the damping ratio by logarithmic decrement (Eq. 3.4) and the dominant frequency of the free
+vibration after the train has left. A channel that is missing, unmapped or dead is reported
+in one line and the others are still reduced.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from railbridge.assembly.wheels import wheel_table
+from railbridge.errors import InputError, RailbridgeError
+from railbridge.experimental.damping import dominant_frequency, fundamental_damping
+from railbridge.experimental.records import Channel, Record
+from railbridge.model.train import Train
+
+
+@dataclass
+class Reduction:
+    """What a record gave: per-wheel loads, per-channel numbers and per-channel problems."""
+
+    wheels: list[dict[str, Any]] = field(default_factory=list)
+    channels: list[dict[str, Any]] = field(default_factory=list)
+    problems: list[str] = field(default_factory=list)
+
+
+def _baseline(
+    time: np.ndarray, values: np.ndarray, quiet_before: float, quiet_after: float
+) -> np.ndarray:
+    """Zero offset (median before the train) and, if the record runs on long enough after
+    it, a linear drift between the quiet windows before and after."""
+    before = time < quiet_before
+    after = time > quiet_after
+    start = float(np.median(values[before])) if before.any() else 0.0
+    if after.sum() > 10:
+        end = float(np.median(values[after]))
+        t0, t1 = float(np.median(time[before])), float(np.median(time[after]))
+        return start + (end - start) * (time - t0) / (t1 - t0)
+    return np.full_like(values, start)
+
+
+def reduce_record(
+    record: Record,
+    channels: list[Channel],
+    train: Train,
+    speed: float,
+    gravity: float,
+    span_length: float,
+    entry_time: float = 0.0,
+    circuit_half_width: float = 4 * 0.0254,
+) -> Reduction:
+    """Reduce ``record`` (see the module docstring).
+
+    ``entry_time`` is when the train's first axle reaches the span's entry support;
+    ``circuit_half_width`` is the half-width of a shear-load circuit's triangular influence
+    zone (Section 3.4.1: "a few inches"), used to read each wheel's load as the amplitude of
+    the best-fitting triangle rather than as one noisy sample.
+    """
+    result = Reduction()
+    mapped = {channel.name for channel in channels}
+    for name in record.channels:
+        if name not in mapped:
+            result.problems.append(
+                f"channel {name!r} of the record is not in the channel map; left out"
+            )
+    wheels = wheel_table(train)
+    static = wheels.static_loads(gravity)
+    exit_time = entry_time + (span_length + train.length) / speed
+    spacing = np.diff(np.unique(wheels.distance))
+    half_window = 0.45 * float(spacing.min()) / speed if spacing.size else 0.05
+    time = record.time
+    dt = record.time_step
+    for channel in channels:
+        if channel.name not in record.channels:
+            result.problems.append(
+                f"channel {channel.name!r} ({channel.location}) is not in the record; left out"
+            )
+            continue
+        raw = record.channels[channel.name]
+        if np.ptp(raw) <= 1e-9 * max(1.0, float(np.max(np.abs(raw)))):
+            result.problems.append(
+                f"channel {channel.name!r} ({channel.location}) is dead (constant); left out"
+            )
+            continue
+        try:
+            values = channel.to_si(raw)
+        except RailbridgeError as error:
+            result.problems.append(f"channel {channel.name!r}: {error}")
+            continue
+        quiet_after = exit_time + 0.6 * (time[-1] - exit_time)
+        values = values - _baseline(time, values, entry_time, quiet_after)
+        summary: dict[str, Any] = {
+            "channel": channel.name,
+            "location": channel.location,
+            "quantity": channel.quantity,
+            "maximum": float(values.max()),
+            "minimum": float(values.min()),
+        }
+        if channel.quantity == "load":
+            if channel.position is None:
+                result.problems.append(
+                    f"channel {channel.name!r} has no gauge position; its "
+                    "wheels cannot be told apart"
+                )
+            else:
+                rail = 1 if channel.location.upper().endswith("L") else 2
+                width = circuit_half_width / speed
+                for wheel in np.flatnonzero(wheels.rail == rail):
+                    passing = entry_time + (channel.position + wheels.distance[wheel]) / speed
+                    window = np.flatnonzero(np.abs(time - passing) <= half_window)
+                    if window.size == 0:
+                        continue
+                    peak = _circuit_peak(time[window], values[window], width)
+                    result.wheels.append(
+                        {
+                            "channel": channel.name,
+                            "vehicle": int(wheels.vehicle[wheel]) + 1,
+                            "axle": int(wheels.axle[wheel]) + 1,
+                            "rail": rail,
+                            "time_s": passing,
+                            "load_n": peak,
+                            "static_n": float(static[wheel]),
+                            "dlf": peak / float(static[wheel]),
+                        }
+                    )
+        if channel.quantity == "acceleration":
+            free = values[time > exit_time]
+            try:
+                ratio, frequency = fundamental_damping(free, dt)
+                summary["damping_ratio"] = ratio
+                summary["frequency_hz"] = frequency
+                summary["spectrum_frequency_hz"] = dominant_frequency(free, dt, 60.0)
+            except InputError as error:
+                result.problems.append(
+                    f"channel {channel.name!r}: no free vibration to reduce ({error})"
+                )
+        result.channels.append(summary)
+    return result
+
+
+def _circuit_peak(time: np.ndarray, values: np.ndarray, half_width: float) -> float:
+    """The amplitude of the circuit's triangular influence that best fits ``values``, its
+    centre searched over the window (least squares: ``A = Σ y h / Σ h²``)."""
+    best_score, best_amplitude = -np.inf, float(values.max())
+    for centre in time:
+        shape = np.clip(1.0 - np.abs(time - centre) / half_width, 0.0, None)
+        norm = float(shape @ shape)
+        if norm == 0.0:
+            continue
+        score = float(values @ shape) / np.sqrt(norm)
+        if score > best_score:
+            best_score, best_amplitude = score, float(values @ shape) / norm
+    return best_amplitude
+
+
+def write_reduction(result: Reduction, folder: Path) -> list[Path]:
+    """``wheels.csv``, ``channels.json`` and ``problems.txt`` (and a DLF plot if matplotlib
+    is installed) in ``folder``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    path = folder / "wheels.csv"
+    with path.open("w", newline="", encoding="utf-8") as stream:
+        names = ["channel", "vehicle", "axle", "rail", "time_s", "load_n", "static_n", "dlf"]
+        writer = csv.DictWriter(stream, fieldnames=names)
+        writer.writeheader()
+        writer.writerows(result.wheels)
+    written.append(path)
+    path = folder / "channels.json"
+    path.write_text(json.dumps(result.channels, indent=1), encoding="utf-8")
+    written.append(path)
+    path = folder / "problems.txt"
+    path.write_text("".join(f"{line}\n" for line in result.problems), encoding="utf-8")
+    written.append(path)
+    try:
+        from railbridge.plotting.field import plot_wheel_dlf
+
+        path = folder / "dlf.png"
+        plot_wheel_dlf(result.wheels, path)
+        written.append(path)
+    except (ImportError, RailbridgeError):
+        pass
+    return written
