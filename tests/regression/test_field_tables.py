@@ -109,3 +109,15 @@ def test_eq_3_3_is_beam_theory() -> None:
     length, e, i, g, w = 3.5, 1.1e10, 3.0e-3, 9.81, 2.0e4
     expected = (math.pi / length) ** 2 * math.sqrt(e * i / (w / g)) / (2 * math.pi)
     assert beam_frequency(1, length, e, i, w, g) == pytest.approx(expected)
+
+
+def test_scale_weights_give_the_heaviest_wheel_of_section_3_6_1() -> None:
+    # Table 3.1: the leading truck of locomotive CN 5608 weighed 126,900 lb, so each of its
+    # wheels carries 31,725 lb: the "heaviest wheel of the test trains" of 31.73 kips
+    # (Section 3.6.1), to the rounding of the text.
+    from railbridge.experimental.tables import LBF, scale_wheel_loads
+
+    loads = scale_wheel_loads("uppal1990-test-train-2")
+    assert loads is not None and len(loads) == 32
+    assert max(loads) / LBF / 1000 == pytest.approx(31.73, abs=0.005)
+    assert scale_wheel_loads("not-a-thesis-train") is None

@@ -32,6 +32,12 @@ def register(commands: Any) -> None:
     reduce.add_argument("--entry-time", default="0 s", help="when the first axle reaches the span")
     reduce.add_argument("--rate", type=float, help="expected sampling rate (Hz), checked")
     reduce.add_argument("--gravity", default="9.80665 m/s^2", help="g for static wheel loads")
+    reduce.add_argument(
+        "--static",
+        choices=("scale", "model"),
+        default="scale",
+        help="static wheel loads: Table 3.1 scale weights (thesis trains) or (Ms+Mu) g",
+    )
     reduce.add_argument("--out", default="field-out", help="output folder")
     reduce.set_defaults(handler=handle_reduce)
     synthesize = actions.add_parser(
@@ -86,6 +92,14 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
     record = read_record(arguments.record, rate=arguments.rate)
     train = load_train(arguments.train)
     span = load_span(arguments.bridge)
+    from railbridge.experimental.tables import scale_wheel_loads
+
+    static = scale_wheel_loads(arguments.train) if arguments.static == "scale" else None
+    if static is None and arguments.static == "scale":
+        print(
+            f"railbridge: warning: no scale weights for {arguments.train}; using (Ms+Mu) g",
+            file=sys.stderr,
+        )
     result = reduce_record(
         record,
         channels,
@@ -94,6 +108,7 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
         gravity=to_si("--gravity", arguments.gravity, "acceleration"),
         span_length=span.length,
         entry_time=to_si("--entry-time", arguments.entry_time, "time"),
+        static_loads=static,
     )
     written = write_reduction(result, Path(arguments.out))
     for line in result.problems:

@@ -60,13 +60,16 @@ def reduce_record(
     span_length: float,
     entry_time: float = 0.0,
     circuit_half_width: float = 4 * 0.0254,
+    static_loads: list[float] | None = None,
 ) -> Reduction:
     """Reduce ``record`` (see the module docstring).
 
     ``entry_time`` is when the train's first axle reaches the span's entry support;
     ``circuit_half_width`` is the half-width of a shear-load circuit's triangular influence
     zone (Section 3.4.1: "a few inches"), used to read each wheel's load as the amplitude of
-    the best-fitting triangle rather than as one noisy sample.
+    the best-fitting triangle rather than as one noisy sample. ``static_loads`` (N, one per
+    wheel) are the scale weights the DLFs refer to (Section 3.7.2.1; Table 3.1 for the test
+    trains); by default the train's ``(M_s + M_u) g``.
     """
     result = Reduction()
     mapped = {channel.name for channel in channels}
@@ -77,6 +80,10 @@ def reduce_record(
             )
     wheels = wheel_table(train)
     static = wheels.static_loads(gravity)
+    if static_loads is not None:
+        if len(static_loads) != wheels.count:
+            raise InputError("static_loads", len(static_loads), f"{wheels.count} wheel loads")
+        static = np.asarray(static_loads, dtype=float)
     exit_time = entry_time + (span_length + train.length) / speed
     spacing = np.diff(np.unique(wheels.distance))
     half_window = 0.45 * float(spacing.min()) / speed if spacing.size else 0.05

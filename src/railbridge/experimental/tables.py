@@ -177,3 +177,23 @@ def reproduce_field() -> list[FieldRow]:
 def not_regenerated() -> dict[str, str]:
     """For every other field table, why the text does not let us regenerate it."""
     return dict(field_tables()["not_regenerated"])
+
+
+LBF = 4.4482216152605
+
+
+def scale_wheel_loads(train_name: str, vehicles: int | None = None) -> list[float] | None:
+    """Static wheel loads (N) from the scale weights of Table 3.1, wheel by wheel in the
+    order of :func:`railbridge.assembly.wheels.wheel_table` (each wheel of a truck carries a
+    quarter of the truck's weight), or None for a train the table does not list."""
+    table = field_tables()["table_3_1"]
+    if train_name not in table:
+        return None
+    loads: list[float] = []
+    for leading, trailing in table[train_name][:vehicles]:
+        for truck in (
+            leading,
+            trailing,
+        ):
+            loads.extend([truck * LBF / 4.0] * 4)
+    return loads
