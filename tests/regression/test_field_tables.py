@@ -59,7 +59,7 @@ def test_field_table_value(row: FieldRow) -> None:
 
 def test_every_other_table_says_why() -> None:
     reasons = not_regenerated()
-    for table in ("3.1", "3.10", "3.12, 5.1", "5.2", "5.7-5.11"):
+    for table in ("3.1", "3.10", "3.12, 5.1", "5.2", "5.7-5.9"):
         assert reasons[table]
 
 
@@ -121,3 +121,23 @@ def test_scale_weights_give_the_heaviest_wheel_of_section_3_6_1() -> None:
     assert loads is not None and len(loads) == 32
     assert max(loads) / LBF / 1000 == pytest.approx(31.73, abs=0.005)
     assert scale_wheel_loads("not-a-thesis-train") is None
+
+
+def test_measured_against_predicted_tables_5_7_to_5_9() -> None:
+    # The measured column is Table 5.8's S2 net displacement at 50 mph (6.33 mm, left rail);
+    # the legacy prediction beside it is Table 4.3's 5.20 mm (reproduced within 1 %).
+    from railbridge.experimental.compare import measured_vs_predicted
+
+    rows = measured_vs_predicted(workers=1)
+    assert {row.table for row in rows} == {"5.7", "5.8", "5.9"}
+    (row,) = [
+        r
+        for r in rows
+        if r.table == "5.8"
+        and r.bridge == "uppal1990-open-deck-s2"
+        and r.speed_mph == 50
+        and r.column == "left rail"
+    ]
+    assert row.measured == 6.33
+    assert row.dytmopn_1990 == pytest.approx(5.20, rel=0.01)
+    assert row.physical < row.dytmopn_1990

@@ -23,6 +23,11 @@ def register(commands: Any) -> None:
     )
     reproduce.add_argument("--json", action="store_true", help='print {"rows": [...]}')
     reproduce.set_defaults(handler=handle_reproduce)
+    compare = actions.add_parser(
+        "compare", help="measured maxima (Tables 5.7-5.9) beside our predictions"
+    )
+    compare.add_argument("--json", action="store_true", help='print {"rows": [...]}')
+    compare.set_defaults(handler=handle_compare)
     reduce = actions.add_parser("reduce", help="reduce a train-pass record to DLF, damping, ...")
     reduce.add_argument("record", help="record CSV: time (s), then channels in mV")
     reduce.add_argument("--channels", required=True, help="channel map CSV")
@@ -143,4 +148,25 @@ def handle_synthesize(arguments: argparse.Namespace) -> int:
     )
     for path in write_synthetic(synthetic, Path(arguments.out)):
         print(f"wrote {path}")
+    return 0
+
+
+def handle_compare(arguments: argparse.Namespace) -> int:
+    """Print Tables 5.7-5.9 with our predictions in both fidelity levels."""
+    from railbridge.experimental.compare import measured_vs_predicted
+
+    rows = measured_vs_predicted(workers=2)
+    if arguments.json:
+        print(json.dumps({"rows": [row.as_dict() for row in rows]}, indent=1))
+        return 0
+    print(
+        f"{'table':5s} {'span':26s} {'mph':>3s} {'column':10s} {'quantity':30s} {'unit':4s}"
+        f" {'measured':>8s} {'dytmopn':>8s} {'physical':>8s}"
+    )
+    for row in rows:
+        print(
+            f"{row.table:5s} {row.bridge:26s} {row.speed_mph:3d} {row.column:10s}"
+            f" {row.quantity[:30]:30s} {row.unit:4s} {row.measured:8.2f}"
+            f" {row.dytmopn_1990:8.2f} {row.physical:8.2f}"
+        )
     return 0
