@@ -77,3 +77,15 @@ def test_10_mph_rows_are_not_reproduced_as_documented() -> None:
     summary = legacy_summary(case)
     ours = thesis_value(summary, "maximum midspan displacement", "left rail")  # type: ignore[arg-type]
     assert ours / 4.49 == pytest.approx(1.096, abs=0.01)
+
+
+def test_s3_at_10_mph_is_the_run_stopped_before_car_2s_rear_truck() -> None:
+    # Errata E1: stopping the 10 mph run on S3 anywhere between steps 3,350 and 6,446 gives
+    # Table 4.3A's 3.97 / 4.05 mm exactly (to the printed 0.01 mm); here at step 5,000.
+    (case,) = [c for c in thesis_cases(["4.3A"]) if c.speed == "10 mph"]
+    response = simulate(case.scenario("dytmopn-1990"))
+    stride = response.report_stride
+    displacement = response.displacement[:5001:stride] * 1000.0
+    n = response.node_positions.size
+    assert displacement[:, n // 2].max() == pytest.approx(3.97, abs=0.005)
+    assert displacement[:, n + n // 2].max() == pytest.approx(4.05, abs=0.005)
