@@ -94,7 +94,7 @@ def compare(quick: bool = False) -> None:
     simulate(scenario)  # compiled before timing
     repeat = 1 if quick else 3
     ours_time = min(_timed(lambda: simulate(scenario)) for _ in range(repeat))
-    ours = cases._midspan(simulate(scenario)).max() / static
+    ours = cases.beam_midspan(simulate(scenario)).max() / static
     start = time.perf_counter()
     theirs_history = run_opensees(segments, speed, dt, steps)
     theirs_time = time.perf_counter() - start

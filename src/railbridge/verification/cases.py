@@ -72,7 +72,7 @@ def _speed(alpha: float) -> float:
     return alpha * _omega1() * LENGTH / np.pi
 
 
-def _run_forces(
+def run_forces(
     span: Span,
     alpha: float,
     forces: int = 1,
@@ -93,7 +93,7 @@ def _run_forces(
     return simulate(scenario)
 
 
-def _midspan(response: Response) -> np.ndarray:
+def beam_midspan(response: Response) -> np.ndarray:
     n = response.scenario.span.nodes_per_chord
     return response.displacement[:, (n + 1) // 2 - 1]
 
@@ -102,7 +102,7 @@ def _damping_per_length(span: Span) -> float:
     return 2.0 * span.damping_ratio * fundamental_circular_frequency(span, GRAVITY) * MASS
 
 
-def _fryba(span: Span, response: Response, delays: tuple[float, ...] = (0.0,)) -> np.ndarray:
+def fryba_midspan(span: Span, response: Response, delays: tuple[float, ...] = (0.0,)) -> np.ndarray:
     return moving_force_midspan(
         FORCE,
         response.scenario.speed,
@@ -121,9 +121,9 @@ def moving_force_cases(alphas: tuple[float, ...]) -> list[CaseResult]:
     results = []
     span = beam()
     for alpha in alphas:
-        response = _run_forces(span, alpha)
-        ours = _midspan(response)
-        reference = _fryba(span, response)
+        response = run_forces(span, alpha)
+        ours = beam_midspan(response)
+        reference = fryba_midspan(span, response)
         results.append(
             CaseResult(
                 "moving force",
@@ -155,14 +155,14 @@ def damped_force_cases() -> list[CaseResult]:
     results = []
     span = beam(damping_ratio=0.02)
     for alpha in (0.2, 0.5):
-        response = _run_forces(span, alpha)
+        response = run_forces(span, alpha)
         results.append(
             CaseResult(
                 "moving force",
                 f"DAF, alpha = {alpha:g}, 2 % damping",
                 "Fryba series with modal damping",
-                _midspan(response).max() / static,
-                _fryba(span, response).max() / static,
+                beam_midspan(response).max() / static,
+                fryba_midspan(span, response).max() / static,
                 5e-3,
             )
         )
@@ -174,10 +174,10 @@ def damped_force_cases() -> list[CaseResult]:
         ("cancellation, V = 2 f1 L / 3", 2.0 * f1 * LENGTH / 3.0),
     ):
         alpha = speed * np.pi / (_omega1() * LENGTH)
-        response = _run_forces(span, alpha, forces=forces, spacing=spacing)
+        response = run_forces(span, alpha, forces=forces, spacing=spacing)
         delays = tuple(i * spacing / speed for i in range(forces))
-        reference = _fryba(span, response, delays)
-        ours = _midspan(response)
+        reference = fryba_midspan(span, response, delays)
+        ours = beam_midspan(response)
         results.append(
             CaseResult(
                 "force train",
@@ -237,7 +237,7 @@ def sprung_mass_cases() -> list[CaseResult]:
                 "sprung mass",
                 f"max midspan deflection, {label}",
                 "modal equations + oscillator, DOP853 rtol 1e-10",
-                _midspan(response).max(),
+                beam_midspan(response).max(),
                 midspan_ref.max(),
                 5e-3,
             )
@@ -363,8 +363,8 @@ def invariant_cases() -> list[CaseResult]:
     span = beam(segments=40)
     step = _speed(0.3) * (2 * np.pi / _omega1() / STEPS_PER_PERIOD)
     shift = round(4.0 / step)
-    one = _midspan(_run_forces(span, 0.3, forces=1))
-    two = _midspan(_run_forces(span, 0.3, forces=2, spacing=shift * step))
+    one = beam_midspan(run_forces(span, 0.3, forces=1))
+    two = beam_midspan(run_forces(span, 0.3, forces=2, spacing=shift * step))
     superposed = one.copy()
     superposed[shift:] += one[: one.size - shift]
     results.append(
@@ -377,7 +377,7 @@ def invariant_cases() -> list[CaseResult]:
             1e-9,
         )
     )
-    response = _run_forces(span, 0.5, run_out=3.0)
+    response = run_forces(span, 0.5, run_out=3.0)
     system = build_system(response.scenario)
     s = system.span_dofs
     stiffness = system.stiffness[:s, :s]
@@ -402,14 +402,14 @@ def invariant_cases() -> list[CaseResult]:
             1e-9,
         )
     )
-    crawl = _run_forces(beam(segments=40), 0.001, run_out=0.0, steps_per_period=20)
+    crawl = run_forces(beam(segments=40), 0.001, run_out=0.0, steps_per_period=20)
     static_max = (crawl.static_displacement @ _midspan_weights(crawl)).max()
     results.append(
         CaseResult(
             "invariants",
             "crawl (alpha = 0.001) gives the influence line",
             "static limit: DDF -> 1",
-            _midspan(crawl).max(),
+            beam_midspan(crawl).max(),
             static_max,
             2e-3,
         )

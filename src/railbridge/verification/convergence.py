@@ -16,9 +16,9 @@ def mesh_convergence(
     static = cases.FORCE * cases.LENGTH**3 / (48.0 * cases.EI)
     for segments in segment_counts:
         span = cases.beam(segments=segments)
-        response = cases._run_forces(span, alpha, run_out=0.0, steps_per_period=2000)
-        ours = cases._midspan(response).max() / static
-        reference = cases._fryba(span, response).max() / static
+        response = cases.run_forces(span, alpha, run_out=0.0, steps_per_period=2000)
+        ours = cases.beam_midspan(response).max() / static
+        reference = cases.fryba_midspan(span, response).max() / static
         errors.append(abs(ours - reference) / reference)
     rate = float(np.log2(errors[-2] / errors[-1]))
     return list(segment_counts), errors, rate
