@@ -141,3 +141,23 @@ def test_measured_against_predicted_tables_5_7_to_5_9() -> None:
     assert row.measured == 6.33
     assert row.dytmopn_1990 == pytest.approx(5.20, rel=0.01)
     assert row.physical < row.dytmopn_1990
+
+
+@pytest.mark.parametrize(
+    ("name", "channels"),
+    [("series1-bdb-train1", 16), ("series2-odb-train2", 14), ("series2-bdb-train2", 14)],
+)
+def test_appendix_a2_channel_maps_load(name: str, channels: int) -> None:
+    # Appendix A2: 16 channels in series 1; channels 11 and 12 unused in series 2. Loads are
+    # 0.10 mV/kip throughout; e.g. 10 kips on a load channel reads 1 mV, i.e. 44.48 kN.
+    from importlib import resources
+
+    import numpy as np
+
+    from railbridge.experimental.records import read_channel_map
+
+    path = resources.files("railbridge.experimental").joinpath(f"data/appendix-a2-{name}.csv")
+    mapped = read_channel_map(str(path))
+    assert len(mapped) == channels
+    load = next(c for c in mapped if c.quantity == "load")
+    assert load.to_si(np.array([1.0]))[0] == pytest.approx(44482.216, rel=1e-6)
