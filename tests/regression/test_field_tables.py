@@ -29,6 +29,17 @@ MISPRINTS = {
     ("5.3", "20 mph", "Talbot, 33 in"),  # Eq. 5.1 gives 1.15; 1.13 printed
     ("5.6", "S2, 50 mph", "net displacement"),  # 8.08 - 1.88 = 6.20; 6.22 printed
     ("5.6", "S2, 50 mph", "stress"),  # follows the 6.22
+    # Ratio tables: the thesis mixes rounding conventions (averages of rounded ratios, or
+    # ratios of its rounded average columns), and Table 5.10's measured maxima follow no
+    # single rule from Table 5.7A (docs/field.md).
+    ("5.10", "uppal1990-ballast-deck-s3", "measured"),
+    ("5.10", "uppal1990-open-deck-s2", "measured"),
+    ("5.7A", "uppal1990-open-deck-s2 10 mph", "right rail", "measured L_d/L_crawl"),
+    ("5.8A", "uppal1990-ballast-deck-s3 30 mph", "average", "predicted D_d/D_crawl"),
+    # 4.46 / 4.42 = 1.01; 0.99 printed
+    ("5.8A", "uppal1990-open-deck-s2 10 mph", "right rail", "predicted D_d/D_crawl"),
+    ("5.8A", "uppal1990-open-deck-s2 30 mph", "average", "measured D_d/D_crawl"),
+    ("5.8A", "uppal1990-open-deck-s2 50 mph", "average", "measured D_d/D_crawl"),
 }
 TOLERANCE = {  # (absolute, relative)
     "3.2": (0.0, 2.5e-3),
@@ -37,6 +48,10 @@ TOLERANCE = {  # (absolute, relative)
     "3.14": (0.005, 0.0),
     "5.3": (0.005, 0.0),
     "5.6": (0.05, 0.0),
+    "5.7A": (0.0051, 0.0),
+    "5.8A": (0.0051, 0.0),
+    "5.10": (0.0051, 0.0),
+    "5.11": (0.0051, 0.0),
 }
 
 
@@ -49,7 +64,8 @@ def decimals(row: FieldRow) -> float:
 
 @pytest.mark.parametrize("row", ROWS, ids=lambda r: f"{r.table} {r.case} {r.column}")
 def test_field_table_value(row: FieldRow) -> None:
-    if (row.table, row.case, row.column) in MISPRINTS:
+    key = (row.table, row.case, row.column)
+    if key in MISPRINTS or (*key, row.quantity) in MISPRINTS:
         assert abs(row.railbridge - row.thesis) > 0.005, "a listed misprint now matches"
         return
     absolute, relative = TOLERANCE[row.table]

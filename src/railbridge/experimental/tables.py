@@ -171,6 +171,82 @@ def reproduce_field() -> list[FieldRow]:
                 round(stress, 2),
             )
         )
+    rows.extend(ratio_rows())
+    return rows
+
+
+def _rows_by_speed(rows: list[list[float]]) -> dict[int, list[float]]:
+    return {int(row[0]): [float(v) for v in row[1:]] for row in rows}
+
+
+def ratio_rows() -> list[FieldRow]:
+    """Tables 5.7A, 5.8A, 5.10 and 5.11 regenerated from the values they are ratios of
+    (the predicted and measured maxima printed in Tables 5.7 and 5.8)."""
+    import math
+
+    data = field_tables()
+    rows: list[FieldRow] = []
+    specs = (
+        ("5.7A", "table_5_7", "L_d/L_crawl", "5.10"),
+        ("5.8A", "table_5_8", "D_d/D_crawl", "5.11"),
+    )
+    for table, source, label, summary_table in specs:
+        block = data[f"table_{table.replace('.', '_').lower()}"]
+        for bridge, key in (("uppal1990-ballast-deck-s3", "s3"), ("uppal1990-open-deck-s2", "s2")):
+            predicted = _rows_by_speed(data[source][f"predicted_{key}"])
+            measured = _rows_by_speed(data[source][bridge])
+            best_average = 1.0
+            best_measured = 1.0
+            for entry in block[bridge]:
+                speed = int(entry[0])
+                ratios = {}
+                for kind, values, start in (("predicted", predicted, 1), ("measured", measured, 4)):
+                    sides = [values[speed][i] / values[1][i] for i in (0, 1)]
+                    finite = [round(r, 2) for r in sides if not math.isnan(r)]
+                    average = sum(finite) / len(finite)  # of the printed (rounded) ratios
+                    ratios[kind] = (*sides, average)
+                    for offset, side in enumerate(("left rail", "right rail", "average")):
+                        printed = entry[start + offset]
+                        if math.isnan(printed):
+                            continue
+                        rows.append(
+                            FieldRow(
+                                table,
+                                f"{bridge} {speed} mph",
+                                side,
+                                f"{kind} {label}",
+                                "-",
+                                printed,
+                                round(ratios[kind][offset], 4),
+                            )
+                        )
+                best_average = max(best_average, ratios["predicted"][2])
+                best_measured = max(
+                    best_measured, *[r for r in ratios["measured"][:2] if not math.isnan(r)]
+                )
+            summary = data[f"table_{summary_table.replace('.', '_')}"][bridge]
+            rows.append(
+                FieldRow(
+                    summary_table,
+                    bridge,
+                    "predicted",
+                    f"maximum {label}",
+                    "-",
+                    summary[0],
+                    round(best_average, 4),
+                )
+            )
+            rows.append(
+                FieldRow(
+                    summary_table,
+                    bridge,
+                    "measured",
+                    f"maximum {label}",
+                    "-",
+                    summary[1],
+                    round(best_measured, 4),
+                )
+            )
     return rows
 
 
