@@ -177,3 +177,35 @@ def test_appendix_a2_channel_maps_load(name: str, channels: int) -> None:
     assert len(mapped) == channels
     load = next(c for c in mapped if c.quantity == "load")
     assert load.to_si(np.array([1.0]))[0] == pytest.approx(44482.216, rel=1e-6)
+
+
+def test_limit_lines_hold_their_share() -> None:
+    # 200 DLFs scattered about 1.05 + 0.005 V: the lines must be parallel to the trend and
+    # hold 95 % of the values between them (to the granularity of one value).
+    import numpy as np
+
+    from railbridge.experimental.statistics import limit_lines
+
+    rng = np.random.default_rng(3)
+    v = rng.uniform(1, 50, 200)
+    y = 1.05 + 0.005 * v + 0.04 * rng.standard_normal(200)
+    lines = limit_lines(v, y)
+    inside = (y >= lines.lower(v) - 1e-12) & (y <= lines.upper(v) + 1e-12)
+    assert inside.mean() == pytest.approx(0.95, abs=0.01)
+    assert lines.slope == pytest.approx(0.005, abs=0.001)
+
+
+def test_share_below_impact_and_ddfs() -> None:
+    # Eq. 5.10: loads 1.2, 1.25, 1.35 and 1.1 times static: three of four below 30 % impact.
+    from railbridge.experimental.statistics import (
+        dynamic_displacement_factors,
+        share_below_impact,
+    )
+
+    assert share_below_impact([1.2, 1.25, 1.35, 1.1], [1, 1, 1, 1]) == pytest.approx(75.0)
+    # Section 3.7.3.1 with the S2 numbers of Tables 3.2, 5.1 and 5.8: 6.33 mm dynamic,
+    # 2.68 mm calibration, 2.65 mm computed, 4.44 mm at crawl.
+    factors = dynamic_displacement_factors(6.33, calibration=2.68, computed=2.65, crawl=4.44)
+    assert factors["calibration"] == pytest.approx(2.362, abs=1e-3)
+    assert factors["computed"] == pytest.approx(2.389, abs=1e-3)
+    assert factors["crawl"] == pytest.approx(1.426, abs=1e-3)
