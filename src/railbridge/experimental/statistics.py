@@ -51,10 +51,12 @@ def share_below_impact(
 ) -> float:
     """Percentage of the values whose impact (Eq. 5.10) is below ``threshold_percent``
     (Table 5.2 uses 30 %)."""
-    impacts = impact_percent(
-        np.asarray(dynamic_loads, dtype=float), np.asarray(static_loads, dtype=float)
+    dynamic = np.asarray(dynamic_loads, dtype=float)
+    static = np.asarray(static_loads, dtype=float)
+    impacts = np.array(
+        [impact_percent(float(d), float(s)) for d, s in zip(dynamic, static, strict=True)]
     )
-    return float(100.0 * np.mean(np.asarray(impacts) < threshold_percent))
+    return float(100.0 * np.mean(impacts < threshold_percent))
 
 
 def dynamic_displacement_factors(
