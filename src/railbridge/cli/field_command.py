@@ -19,7 +19,8 @@ def register(commands: Any) -> None:
     actions = parser.add_subparsers(dest="action", required=True, metavar="ACTION")
     reproduce = actions.add_parser(
         "reproduce",
-        help="regenerate Tables 3.2, 3.9, 3.13, 3.14, 5.3 and 5.6 and say why not the others",
+        help="regenerate Tables 3.2, 3.9, 3.13, 3.14, 5.3, 5.6, 5.7A, 5.8A, 5.10, 5.11 "
+        "and say why not the others",
     )
     reproduce.add_argument("--json", action="store_true", help='print {"rows": [...]}')
     reproduce.set_defaults(handler=handle_reproduce)
