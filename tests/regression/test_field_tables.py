@@ -209,3 +209,14 @@ def test_share_below_impact_and_ddfs() -> None:
     assert factors["calibration"] == pytest.approx(2.362, abs=1e-3)
     assert factors["computed"] == pytest.approx(2.389, abs=1e-3)
     assert factors["crawl"] == pytest.approx(1.426, abs=1e-3)
+
+
+def test_every_measured_table_is_package_data() -> None:
+    # Issue item 1: Tables 3.1-3.14 and 5.1-5.11 (with 5.7A, 5.8A) load from the library.
+    from railbridge.experimental.tables import field_tables
+
+    tables = field_tables()
+    expected = [f"table_3_{i}" for i in range(1, 15)] + ["table_3_11a"]
+    expected += [f"table_5_{i}" for i in range(1, 12)] + ["table_5_7a", "table_5_8a"]
+    missing = [name for name in expected if name not in tables]
+    assert not missing, missing
