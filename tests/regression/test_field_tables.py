@@ -220,3 +220,25 @@ def test_every_measured_table_is_package_data() -> None:
     expected += [f"table_5_{i}" for i in range(1, 12)] + ["table_5_7a", "table_5_8a"]
     missing = [name for name in expected if name not in tables]
     assert not missing, missing
+
+
+def test_table_3_12_simple_12_ft_span_under_train_2() -> None:
+    # Table 3.12, test train no. 2, simple 12'-0" span, per chord: shear 15.85 kips, moment
+    # 95.10 ft-kips. Rolling the scale-weight wheel loads of one rail (Table 3.1) gives
+    # 15.86 and 95.18: within 0.1 %. (The printed deflection, 2386.73 in^3 kips, is 3 % above
+    # the 2317.8 of the same loads, and the 11'-3" and 11'-6" rows are 4-7 % below the
+    # rolling-load values: docs/field.md.)
+    import numpy as np
+
+    from railbridge.assembly.wheels import wheel_table
+    from railbridge.experimental.static import simple_span_envelope
+    from railbridge.experimental.tables import LBF, scale_wheel_loads
+    from railbridge.presets import load_train
+
+    wheels = wheel_table(load_train("uppal1990-test-train-2"))
+    rail = wheels.rail == 1
+    loads = np.asarray(scale_wheel_loads("uppal1990-test-train-2"))[rail]
+    envelope = simple_span_envelope(loads, wheels.distance[rail], 144 * 0.0254, 0.00254)
+    kip, foot_kip = 1000 * LBF, 1000 * LBF * 0.3048
+    assert envelope.shear_max / kip == pytest.approx(15.85, rel=2e-3)
+    assert envelope.moment_max / foot_kip == pytest.approx(95.10, rel=2e-3)
