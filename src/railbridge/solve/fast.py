@@ -32,9 +32,9 @@ from numba import njit
 from numpy.typing import NDArray
 
 from railbridge.assembly.span import node_mass
-from railbridge.assembly.system import contact, step_matrices
 from railbridge.errors import SimulationError
 from railbridge.results.response import Response
+from railbridge.solve.integrators import Houbolt
 
 Array = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -160,6 +160,21 @@ def _wheel_geometry(
 
 
 @njit(cache=True, error_model="numpy")
+def _newmark_constants(
+    dt: float, beta: float, gamma: float
+) -> tuple[float, float, float, float, float, float]:  # pragma: no cover - compiled
+    """``a0 .. a5`` of Newmark's rule (as in :class:`~railbridge.solve.integrators.NewmarkBeta`)."""
+    return (
+        1.0 / (beta * dt * dt),
+        gamma / (beta * dt),
+        1.0 / (beta * dt),
+        0.5 / beta - 1.0,
+        gamma / beta - 1.0,
+        0.5 * dt * (gamma / beta - 2.0),
+    )
+
+
+@njit(cache=True, error_model="numpy")
 def _rule_vectors(
     method: int,
     dt: float,
@@ -175,13 +190,7 @@ def _rule_vectors(
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """Effective coefficients (cm, cc) and the vectors that M and C multiply on the RHS."""
     if method == NEWMARK:
-        beta, gamma = p1, p2
-        a0 = 1.0 / (beta * dt * dt)
-        a1 = gamma / (beta * dt)
-        a2 = 1.0 / (beta * dt)
-        a3 = 0.5 / beta - 1.0
-        a4 = gamma / beta - 1.0
-        a5 = 0.5 * dt * (gamma / beta - 2.0)
+        a0, a1, a2, a3, a4, a5 = _newmark_constants(dt, p1, p2)
         for i in range(u.size):
             xm[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
             xc[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
@@ -216,10 +225,8 @@ def _rule_update(
 ) -> None:  # pragma: no cover - compiled
     """The new state from the solved vector; shifts Houbolt's history (h1 <- u, h2 <- h1)."""
     if method == NEWMARK:
-        beta, gamma = p1, p2
-        a0 = 1.0 / (beta * dt * dt)
-        a2 = 1.0 / (beta * dt)
-        a3 = 0.5 / beta - 1.0
+        gamma = p2
+        a0, _, a2, a3, _, _ = _newmark_constants(dt, p1, p2)
         for i in range(u.size):
             u_new[i] = solved[i]
             a_new[i] = a0 * (solved[i] - u[i]) - a2 * v[i] - a3 * a[i]
@@ -721,7 +728,7 @@ class Start:
 
 def prepare(form: Any, steps: int | None = None) -> Start:
     """The :class:`Start` of ``form`` (``steps`` stops the run early)."""
-    from railbridge.solve.simulate import profile_terms, wheel_loads
+    from railbridge.solve.simulate import open_run, wheel_loads
 
     scenario = form.scenario
     system = form.system
@@ -729,26 +736,18 @@ def prepare(form: Any, steps: int | None = None) -> Start:
     s = system.span_dofs
     total = form.step_count() if steps is None else min(steps, form.step_count())
     dt = scenario.time_step
-    speed = scenario.speed
     spec = scenario.integrator
     method = {"newmark": NEWMARK, "houbolt": HOUBOLT, "wilson": WILSON}[spec.method]
     p1, p2 = (spec.beta, spec.gamma) if method == NEWMARK else (spec.theta, 0.0)
-    state = form.initial_state()
-    positions = wheels.positions(0.0, speed)
-    where = contact(system, positions)
-    matrices = step_matrices(system, where, form.coupling(where))
-    extra, force = profile_terms(system, where, positions, speed, scenario.rail_profile)
-    state.acceleration = form.initial_acceleration(
-        state, dataclasses.replace(matrices, load=matrices.load + extra)
-    )
-    rule = form.integrator()
-    rule.start(state, matrices.load + extra)
+    opening = open_run(form)
+    state, rule, matrices, extra = opening.state, opening.rule, opening.matrices, opening.extra
+    positions, where, force = opening.positions, opening.where, opening.force
     history0, history1, history2 = (
         state.displacement.copy(),
         np.zeros(system.dofs),
         np.zeros(system.dofs),
     )
-    if method == HOUBOLT:
+    if isinstance(rule, Houbolt):
         history0, history1, history2 = (np.array(h, dtype=float) for h in rule.history)
     scratch = np.zeros(system.dofs)
     cm, cc = _rule_vectors(

@@ -187,6 +187,38 @@ def simulate(
     return replace(response, warnings=tuple(warnings)) if warnings else response
 
 
+@dataclass
+class Opening:
+    """The state of a run at ``t = 0``, as every solver starts it: the formulation's initial
+    state with its initial acceleration, the wheels' contact, the matrices and the rail
+    profile's load at ``t = 0``, and the step rule, started."""
+
+    state: State
+    positions: Array
+    where: Contact
+    matrices: StepMatrices
+    extra: Array
+    force: Array
+    rule: StepRule
+
+
+def open_run(form: Formulation) -> Opening:
+    """Start ``form`` at ``t = 0`` (shared by the reference loop and the compiled ones)."""
+    scenario, system = form.scenario, form.system
+    speed = scenario.speed
+    state = form.initial_state()
+    positions = system.wheels.positions(0.0, speed)
+    where = contact(system, positions)
+    matrices = step_matrices(system, where, form.coupling(where))
+    extra, force = profile_terms(system, where, positions, speed, scenario.rail_profile)
+    state.acceleration = form.initial_acceleration(
+        state, replace(matrices, load=matrices.load + extra)
+    )
+    rule = form.integrator()
+    rule.start(state, matrices.load + extra)
+    return Opening(state, positions, where, matrices, extra, force, rule)
+
+
 def run_formulation(
     form: Formulation, progress: Progress | None = None, steps: int | None = None
 ) -> Response:
@@ -211,16 +243,9 @@ def run_formulation(
     midspan = np.empty((steps + 1, 2))
 
     profile = scenario.rail_profile
-    state = form.initial_state()
-    positions = wheels.positions(0.0, speed)
-    where = contact(system, positions)
-    matrices = step_matrices(system, where, form.coupling(where))
-    extra, force = profile_terms(system, where, positions, speed, profile)
-    state.acceleration = form.initial_acceleration(
-        state, replace(matrices, load=matrices.load + extra)
-    )
-    rule = form.integrator()
-    rule.start(state, matrices.load + extra)
+    opening = open_run(form)
+    state, rule, force = opening.state, opening.rule, opening.force
+    positions, where, matrices = opening.positions, opening.where, opening.matrices
 
     def record(step: int, where: Contact, positions: Array, load_vector: Array) -> None:
         z[step], zdot[step], zddot[step] = state.displacement, state.velocity, state.acceleration
