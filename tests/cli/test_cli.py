@@ -152,3 +152,58 @@ def test_twelve_vehicles_forty_segments_with_suspension_damping(
     # average-acceleration rule this case diverges, see the example's comment).
     for key in ("dynamic_displacement_factor", "dynamic_load_factor"):
         assert all(1.0 < value < 1.5 for value in data[key]), (key, data[key])
+
+
+def test_field_reproduce_json_and_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # The issue's JSON contract, every table its "done when" names among the regenerated
+    # rows, Table 3.12's other values among the compared ones, and the CSV files.
+    import csv
+
+    out = tmp_path / "tables"
+    assert main(["field", "reproduce", "--json", "--out", str(out)]) == 0
+    document = json.loads(capsys.readouterr().out)
+    keys = {"table", "case", "column", "quantity", "unit", "thesis", "railbridge"}
+    assert all(set(row) == keys for row in document["rows"] + document["compared"])
+    regenerated = {row["table"] for row in document["rows"]}
+    assert {"3.2", "3.9", "3.12", "3.13", "3.14", "5.1", "5.3", "5.6"} <= regenerated
+    assert {row["table"] for row in document["compared"]} == {"3.12"}
+    assert "5.2" in document["not_regenerated"]
+    written = list(csv.DictReader((out / "regenerated.csv").read_text().splitlines()))
+    assert len(written) == len(document["rows"])
+    assert (out / "compared.csv").exists() and (out / "not-regenerated.csv").exists()
+
+
+def test_field_static_single_wheel_closed_form(capsys: pytest.CaptureFixture[str]) -> None:
+    # Train 2 on a simple 11'-3" span: the largest midspan moment is that of its heaviest
+    # wheel alone at midspan (the next axle is 9 ft behind), P L / 4 with P = 126,900 lb / 4
+    # (Table 3.1): 31,725 lb x 135 in / 4 (exact: the envelope places each wheel at the
+    # section).
+    lbf, inch = 4.4482216152605, 0.0254
+    code = main(
+        [
+            "field",
+            "static",
+            "--spans",
+            "135 in",
+            "--modulus",
+            "1.75e6 psi",
+            "--inertia",
+            "10095.04 in^4",
+            "--json",
+        ]
+    )
+    assert code == 0
+    result = json.loads(capsys.readouterr().out)
+    p, length = 31725 * lbf, 135 * inch
+    assert result["moment_n_m"][1] == pytest.approx(p * length / 4, rel=1e-9)
+    rigidity = 1.75e6 * lbf / inch**2 * 10095.04 * inch**4
+    # The largest deflection is under hopper CN 090151's trailing truck (103,760 lb / 4 per
+    # wheel, axles 68 in apart) straddling midspan: 2 P b (3 L² - 4 b²) / (48 E I) with
+    # b = (135 - 68) / 2 in; 1e-5 covers the 2.5 mm step (a second-order error at the top).
+    hopper, b = 25940 * lbf, (135 - 68) / 2 * inch
+    straddle = 2 * hopper * b * (3 * length**2 - 4 * b**2) / (48 * rigidity)
+    assert straddle > p * length**3 / (48 * rigidity)
+    assert result["deflection_m"][1] == pytest.approx(straddle, rel=1e-5)
+    assert main(["field", "static", "--spans", "12 ft", "--joints", "1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "joints" in err

@@ -180,3 +180,117 @@ def test_bad_channel_map_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixtu
     )
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "channel load_L.unit" in err
+
+
+def test_displacement_factors_rigid_body_and_stress(
+    synthetic: SyntheticRecord, open_deck: Span, train2: Train
+) -> None:
+    # DDF_computed: the record's peak over D_compu, the rolling static deflection of the
+    # simply supported chord (influence lines). The simulator's own DDF (truth) divides by
+    # the static deflection of its 10-segment lumped model, in which a wheel between nodes is
+    # split between the two nodes: that static maximum is 1.1 % below the continuous beam's
+    # (measured here: 3.910 against 3.952 mm), and the peak carries 0.3 % noise; 2 % bounds
+    # both. DDF_calibration and the stress are exact ratios (Section 3.7.3.1, Table 5.6).
+    lbf_in2 = 4.4482216152605 / 0.0254**2
+    calibration, stress = 2.68e-3, 691.11 * lbf_in2  # Table 5.6, S2
+    result = reduce_record(
+        synthetic.record,
+        synthetic.channels,
+        train2,
+        30 * MPH,
+        9.80665,
+        open_deck.length,
+        span=open_deck,
+        calibration_displacement=calibration,
+        static_stress=stress,
+    )
+    for index, name in enumerate(("disp_L", "disp_R")):
+        channel = next(c for c in result.channels if c["channel"] == name)
+        assert channel["ddf_computed"] == pytest.approx(synthetic.truth["ddf"][index], rel=0.02)
+        assert channel["computed_static_displacement"] == pytest.approx(
+            synthetic.truth["static_displacement_max_mm"][index] * 1e-3, rel=0.015
+        )
+        assert channel["ddf_calibration"] == pytest.approx(channel["maximum"] / calibration)
+        # The model has no rigid-body movement: the span rises above its rest position
+        # between cars (the trace's minimum while the train passes is negative), so none.
+        assert channel["rigid_body_movement"] == 0.0
+        assert channel["net_displacement"] == channel["maximum"]
+        assert channel["bending_stress_pa"] == pytest.approx(
+            stress * channel["net_displacement"] / calibration
+        )
+    loads = [c for c in result.channels if c["quantity"] == "load"]
+    assert all(c["share_below_30_percent_impact"] == 100.0 for c in loads)
+    for wheel in result.wheels:
+        assert wheel["impact_percent"] == pytest.approx((wheel["dlf"] - 1.0) * 100.0)
+
+
+def test_a_rigid_body_movement_is_separated(
+    synthetic: SyntheticRecord, open_deck: Span, train2: Train
+) -> None:
+    # Settle the span by r (a plateau over the whole passage, as play and support
+    # settlement would) in two copies of the record, r = 1.0 and 1.5 mm: the rigid-body
+    # movement must differ by exactly 0.5 mm and the net displacement not at all (same
+    # noise, same samples; 1e-9 m is round-off of the mV conversion).
+    import dataclasses
+
+    import numpy as np
+
+    from railbridge.assembly.wheels import wheel_table
+
+    wheels = wheel_table(train2)
+    speed = 30 * MPH
+    time = synthetic.record.time
+    middle = 0.5 * open_deck.length
+    passing = (time > (middle + wheels.distance.min()) / speed - 0.05) & (
+        time < (middle + wheels.distance.max()) / speed + 0.05
+    )
+    channel = next(c for c in synthetic.channels if c.name == "disp_L")
+    numbers = []
+    for settlement in (1.0, 1.5):
+        channels = dict(synthetic.record.channels)
+        channels["disp_L"] = channels["disp_L"] + np.where(
+            passing, settlement * channel.sensitivity, 0.0
+        )
+        record = dataclasses.replace(synthetic.record, channels=channels)
+        result = reduce_record(record, synthetic.channels, train2, speed, 9.80665, middle * 2)
+        numbers.append(next(c for c in result.channels if c["channel"] == "disp_L"))
+    assert numbers[0]["rigid_body_movement"] > 0.5e-3
+    assert numbers[1]["rigid_body_movement"] - numbers[0]["rigid_body_movement"] == (
+        pytest.approx(0.5e-3, abs=1e-9)
+    )
+    assert numbers[1]["net_displacement"] == pytest.approx(numbers[0]["net_displacement"], abs=1e-9)
+
+
+def test_cli_reduce_with_static_references(
+    synthetic: SyntheticRecord, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The displacement numbers reach channels.json, and a stress without its calibration
+    # displacement is refused in one line naming the option.
+    import json
+
+    record, channels = _write(synthetic, tmp_path / "in")
+    arguments = [
+        "field",
+        "reduce",
+        str(record),
+        "--channels",
+        str(channels),
+        "--train",
+        "uppal1990-test-train-2",
+        "--speed",
+        "30 mph",
+        "--static",
+        "model",
+        "--out",
+        str(tmp_path / "out"),
+    ]
+    code = main([*arguments, "--calibration", "2.68 mm", "--static-stress", "691.11 psi"])
+    assert code == 0
+    summary = json.loads((tmp_path / "out" / "channels.json").read_text())
+    displacement = next(c for c in summary if c["channel"] == "disp_L")
+    for key in ("ddf_computed", "ddf_calibration", "net_displacement", "bending_stress_pa"):
+        assert key in displacement
+    capsys.readouterr()
+    assert main([*arguments, "--static-stress", "691.11 psi"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--static-stress" in err and "--calibration" in err

@@ -41,11 +41,21 @@ MISPRINTS = {
     ("5.8A", "uppal1990-open-deck-s2 30 mph", "average", "measured D_d/D_crawl"),
     ("5.8A", "uppal1990-open-deck-s2 50 mph", "average", "measured D_d/D_crawl"),
 }
+# Not within rounding but within 1.5 units of the last digit: Table 3.12's simple 11'-3"
+# moments under the reconstruction (1 ft steps, wheels to 0.1 kip) are P (L - 6 ft)/2 =
+# 83.2125 and 81.6375 ft-kips, printed 83.20 and 81.63 (every other shear and moment of the
+# simple spans is within rounding).
+NEAR_MISSES = {
+    ("3.12", "train 2, simple 11'-3\"", "moment"): 0.0126,
+    ("3.12", "train 1, simple 11'-3\"", "moment"): 0.0076,
+}
 TOLERANCE = {  # (absolute, relative)
     "3.2": (0.0, 2.5e-3),
+    "3.12": (0.005, 0.0),
     "3.9": (0.0, 1.0e-3),
     "3.13": (0.005, 0.0),
     "3.14": (0.005, 0.0),
+    "5.1": (0.005, 0.0),
     "5.3": (0.005, 0.0),
     "5.6": (0.05, 0.0),
     "5.7A": (0.0051, 0.0),
@@ -68,6 +78,9 @@ def test_field_table_value(row: FieldRow) -> None:
     if key in MISPRINTS or (*key, row.quantity) in MISPRINTS:
         assert abs(row.railbridge - row.thesis) > 0.005, "a listed misprint now matches"
         return
+    if key in NEAR_MISSES:
+        assert 0.005 < abs(row.railbridge - row.thesis) <= NEAR_MISSES[key]
+        return
     absolute, relative = TOLERANCE[row.table]
     allowed = max(absolute, decimals(row)) + relative * abs(row.thesis)
     assert abs(row.railbridge - row.thesis) <= allowed + 1e-9
@@ -75,7 +88,7 @@ def test_field_table_value(row: FieldRow) -> None:
 
 def test_every_other_table_says_why() -> None:
     reasons = not_regenerated()
-    for table in ("3.1", "3.10", "3.12, 5.1", "5.2", "5.7-5.9"):
+    for table in ("3.1", "3.10", "3.12", "5.2", "5.7-5.9"):
         assert reasons[table]
 
 
@@ -222,23 +235,66 @@ def test_every_measured_table_is_package_data() -> None:
     assert not missing, missing
 
 
-def test_table_3_12_simple_12_ft_span_under_train_2() -> None:
-    # Table 3.12, test train no. 2, simple 12'-0" span, per chord: shear 15.85 kips, moment
-    # 95.10 ft-kips. Rolling the scale-weight wheel loads of one rail (Table 3.1) gives
-    # 15.86 and 95.18: within 0.1 %. (The printed deflection, 2386.73 in^3 kips, is 3 % above
-    # the 2317.8 of the same loads, and the 11'-3" and 11'-6" rows are 4-7 % below the
-    # rolling-load values: docs/field.md.)
-    import numpy as np
+def test_table_3_12_rolling_loads_exceed_the_printed_simple_span_moments() -> None:
+    # Why Table 3.12's simple-span moments cannot be rolling-load maxima of the stated
+    # trains: one wheel of 31.725 kips (Table 3.1, locomotive of train 2, leading truck / 4)
+    # at midspan of the 11'-3" span alone gives P L / 4 = 89.22 ft-kips (closed form), above
+    # the printed 83.20. Our rolling envelope must give exactly that single-wheel value here
+    # (the locomotive's next axle, 9 ft behind, is off the span), exactly: the envelope puts
+    # every wheel at the section.
+    from railbridge.experimental.static import StringerLine, rolling_envelope
+    from railbridge.experimental.tables import INCH, KIP, thesis_wheels
 
-    from railbridge.assembly.wheels import wheel_table
-    from railbridge.experimental.static import simple_span_envelope
-    from railbridge.experimental.tables import LBF, scale_wheel_loads
-    from railbridge.presets import load_train
+    loads, distances = thesis_wheels("uppal1990-test-train-2")
+    envelope = rolling_envelope(StringerLine((135 * INCH,)), 67.5 * INCH, loads, distances)
+    single_wheel = 31.725 * 135 / 4 / 12
+    assert envelope.moment_max / (KIP * 12 * INCH) == pytest.approx(single_wheel, rel=1e-9)
+    assert single_wheel > 83.20 * 1.07
 
-    wheels = wheel_table(load_train("uppal1990-test-train-2"))
-    rail = wheels.rail == 1
-    loads = np.asarray(scale_wheel_loads("uppal1990-test-train-2"))[rail]
-    envelope = simple_span_envelope(loads, wheels.distance[rail], 144 * 0.0254, 0.00254)
-    kip, foot_kip = 1000 * LBF, 1000 * LBF * 0.3048
-    assert envelope.shear_max / kip == pytest.approx(15.85, rel=2e-3)
-    assert envelope.moment_max / foot_kip == pytest.approx(95.10, rel=2e-3)
+
+def test_table_3_12_train_2_deflections_are_train_1_scaled() -> None:
+    # An observation on the printed data (docs/field.md): every simple-span deflection of
+    # train 2 is train 1's times 1.019686 (to the 6 printed digits), a ratio that none of the
+    # two trains' wheel loads has (locomotive wheels 31.725/31.055 = 1.0216, moments
+    # 95.10/93.30 = 1.0193), so train 2's deflections were not rolled with its own loads.
+    from railbridge.experimental.tables import field_tables
+
+    bridges = field_tables()["table_3_12"]["bridges"][:3]
+    ratios = [
+        b["uppal1990-test-train-2"][0][2] / b["uppal1990-test-train-1"][0][2] for b in bridges
+    ]
+    assert max(ratios) - min(ratios) < 5e-6
+    assert ratios[0] == pytest.approx(1.019686, abs=2e-6)
+
+
+def test_table_3_12_train_1_twelve_foot_deflection_reconstructed() -> None:
+    # The one printed deflection the reconstruction (1 ft steps, wheels to 0.1 kip) gives:
+    # train 1 on the 12'-0" span, 2340.65 printed, from the hopper truck of 26.2-kip wheels
+    # (104,700 lb / 4) straddling midspan. Tolerance 0.01 %: the value is the 1 ft-grid
+    # position nearest to the symmetric one, and differs from the printed by 0.06 of 2340.
+    from railbridge.experimental.static import StringerLine, rolling_envelope
+    from railbridge.experimental.tables import INCH, KIP, thesis_wheels
+
+    loads, distances = thesis_wheels("uppal1990-test-train-1", 0.1)
+    envelope = rolling_envelope(
+        StringerLine((144 * INCH,)),
+        72 * INCH,
+        loads,
+        distances,
+        resolution=12 * INCH,
+        wheels_at_section=False,
+    )
+    assert envelope.deflection_max_times_ei / (KIP * INCH**3 * 1000) == pytest.approx(
+        2340.65, rel=1e-4
+    )
+
+
+def test_field_reproduce_compares_every_printed_table_3_12_value() -> None:
+    # Every printed value of Table 3.12 is set beside our rolling-load value: per train,
+    # 3 simple rows and 2 x 2 four-span rows of 5 columns, and 2 three-span rows of 4 (no
+    # jack stringers there).
+    from railbridge.experimental.tables import compared_field
+
+    compared = [row for row in compared_field() if row.table == "3.12"]
+    assert len(compared) == 2 * (3 * 5 + 2 * 2 * 5 + 2 * 4)
+    assert all(row.railbridge == row.railbridge for row in compared)  # no NaN

@@ -8,7 +8,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from railbridge.experimental.tables import not_regenerated, reproduce_field
+from railbridge.errors import InputError
+from railbridge.experimental.tables import (
+    FieldRow,
+    compared_field,
+    not_regenerated,
+    reproduce_field,
+)
 
 
 def register(commands: Any) -> None:
@@ -19,10 +25,15 @@ def register(commands: Any) -> None:
     actions = parser.add_subparsers(dest="action", required=True, metavar="ACTION")
     reproduce = actions.add_parser(
         "reproduce",
-        help="regenerate Tables 3.2, 3.9, 3.13, 3.14, 5.3, 5.6, 5.7A, 5.8A, 5.10, 5.11 "
-        "and say why not the others",
+        help="regenerate Tables 3.2, 3.9, 3.12 (in part), 3.13, 3.14, 5.1, 5.3, 5.6, 5.7A, "
+        "5.8A, 5.10, 5.11; compute the rest of 3.12 beside it; say why not the others",
     )
-    reproduce.add_argument("--json", action="store_true", help='print {"rows": [...]}')
+    reproduce.add_argument(
+        "--json",
+        action="store_true",
+        help='print {"rows": [...], "compared": [...], "not_regenerated": {...}}',
+    )
+    reproduce.add_argument("--out", help="also write the rows as CSV files in this folder")
     reproduce.set_defaults(handler=handle_reproduce)
     compare = actions.add_parser(
         "compare", help="measured maxima (Tables 5.7-5.9) beside our predictions"
@@ -44,8 +55,50 @@ def register(commands: Any) -> None:
         default="scale",
         help="static wheel loads: Table 3.1 scale weights (thesis trains) or (Ms+Mu) g",
     )
+    reduce.add_argument(
+        "--calibration",
+        help="static displacement under the heaviest wheel in the calibration test "
+        '(DDF_calibration), e.g. "2.68 mm"',
+    )
+    reduce.add_argument(
+        "--crawl", help='maximum displacement at crawl speed (DDF_crawl), e.g. "6.33 mm"'
+    )
+    reduce.add_argument(
+        "--static-stress",
+        help="bending stress at the calibration displacement (stresses, Table 5.6), "
+        'e.g. "691.11 psi"',
+    )
     reduce.add_argument("--out", default="field-out", help="output folder")
     reduce.set_defaults(handler=handle_reduce)
+    static = actions.add_parser(
+        "static",
+        help="static moving-load extremes at a section of a simple or continuous chord",
+    )
+    static.add_argument("--train", default="uppal1990-test-train-2", help="train preset")
+    static.add_argument(
+        "--spans", nargs="+", required=True, help='span lengths, e.g. "11 ft + 6 in" "138 in"'
+    )
+    static.add_argument(
+        "--section", help="section, from the first end (default: middle of the middle span)"
+    )
+    static.add_argument(
+        "--joints",
+        nargs="*",
+        type=int,
+        default=[],
+        help="interior supports (1, 2, ...) where the stringers butt (no moment carried)",
+    )
+    static.add_argument(
+        "--static",
+        choices=("scale", "model"),
+        default="scale",
+        help="wheel loads: Table 3.1 scale weights (thesis trains) or (Ms+Mu) g",
+    )
+    static.add_argument("--gravity", default="9.80665 m/s^2", help="g for (Ms+Mu) g")
+    static.add_argument("--modulus", help='E of the chord for deflections, e.g. "1.65e6 psi"')
+    static.add_argument("--inertia", help='I of one chord, e.g. "10095.04 in^4"')
+    static.add_argument("--json", action="store_true", help="print the extremes as JSON (SI)")
+    static.set_defaults(handler=handle_static)
     synthesize = actions.add_parser(
         "synthesize", help="write a synthetic record of a simulated run, with its truth"
     )
@@ -61,30 +114,68 @@ def register(commands: Any) -> None:
 
 
 def handle_reproduce(arguments: argparse.Namespace) -> int:
-    """Print every regenerated value beside the thesis's."""
+    """Print every regenerated value beside the thesis's, then the computed-beside-printed
+    values, then why the other tables are not regenerated."""
     rows = reproduce_field()
+    compared = compared_field()
+    reasons = not_regenerated()
+    if arguments.out:
+        for path in write_field_rows(Path(arguments.out), rows, compared, reasons):
+            print(f"wrote {path}", file=sys.stderr)
     if arguments.json:
-        print(
-            json.dumps(
-                {"rows": [row.as_dict() for row in rows], "not_regenerated": not_regenerated()},
-                indent=1,
-            )
-        )
+        document = {
+            "rows": [row.as_dict() for row in rows],
+            "compared": [row.as_dict() for row in compared],
+            "not_regenerated": reasons,
+        }
+        print(json.dumps(document, indent=1))
         return 0
+    _print_rows(rows)
+    print("\nComputed by the stated method beside the printed values (not regenerations):")
+    _print_rows(compared)
+    print("\nNot regenerated:")
+    for table, reason in reasons.items():
+        print(f"  Table {table}: {reason}")
+    return 0
+
+
+def _print_rows(rows: list[FieldRow]) -> None:
     current = None
     for row in rows:
         if row.table != current:
             current = row.table
             print(f"\nTable {row.table}")
-        difference = 100.0 * (row.railbridge - row.thesis) / abs(row.thesis)
+        difference = 100.0 * (row.railbridge / row.thesis - 1.0)
         print(
-            f"  {row.case:28s} {row.column:17s} {row.unit:8s} {row.thesis:10.2f}"
+            f"  {row.case:36s} {row.column:18s} {row.unit:9s} {row.thesis:10.2f}"
             f" {row.railbridge:10.3f} {difference:+7.2f}%"
         )
-    print("\nNot regenerated:")
-    for table, reason in not_regenerated().items():
-        print(f"  Table {table}: {reason}")
-    return 0
+
+
+def write_field_rows(
+    folder: Path, rows: list[FieldRow], compared: list[FieldRow], reasons: dict[str, str]
+) -> list[Path]:
+    """``regenerated.csv``, ``compared.csv`` (one row per value, the JSON's columns) and
+    ``not-regenerated.csv`` (table, reason) in ``folder``."""
+    import csv
+
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    names = ["table", "case", "column", "quantity", "unit", "thesis", "railbridge"]
+    for name, block in (("regenerated.csv", rows), ("compared.csv", compared)):
+        path = folder / name
+        with path.open("w", newline="", encoding="utf-8") as stream:
+            writer = csv.DictWriter(stream, fieldnames=names)
+            writer.writeheader()
+            writer.writerows(row.as_dict() for row in block)
+        written.append(path)
+    path = folder / "not-regenerated.csv"
+    with path.open("w", newline="", encoding="utf-8") as stream:
+        plain = csv.writer(stream)
+        plain.writerow(["table", "reason"])
+        plain.writerows(reasons.items())
+    written.append(path)
+    return written
 
 
 def handle_reduce(arguments: argparse.Namespace) -> int:
@@ -94,18 +185,15 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
     from railbridge.io.units import to_si
     from railbridge.presets import load_span, load_train
 
+    if arguments.static_stress is not None and arguments.calibration is None:
+        raise InputError(
+            "--static-stress", arguments.static_stress, "given together with --calibration"
+        )
     channels = read_channel_map(arguments.channels)
     record = read_record(arguments.record, rate=arguments.rate)
     train = load_train(arguments.train)
     span = load_span(arguments.bridge)
-    from railbridge.experimental.tables import scale_wheel_loads
-
-    static = scale_wheel_loads(arguments.train) if arguments.static == "scale" else None
-    if static is None and arguments.static == "scale":
-        print(
-            f"railbridge: warning: no scale weights for {arguments.train}; using (Ms+Mu) g",
-            file=sys.stderr,
-        )
+    static = _scale_weights(arguments)
     result = reduce_record(
         record,
         channels,
@@ -115,6 +203,10 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
         span_length=span.length,
         entry_time=to_si("--entry-time", arguments.entry_time, "time"),
         static_loads=static,
+        span=span,
+        calibration_displacement=_optional(arguments.calibration, "--calibration", "length"),
+        crawl_displacement=_optional(arguments.crawl, "--crawl", "length"),
+        static_stress=_optional(arguments.static_stress, "--static-stress", "pressure"),
     )
     written = write_reduction(result, Path(arguments.out))
     for line in result.problems:
@@ -124,6 +216,99 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
         f"wrote {', '.join(str(p) for p in written)}"
     )
     return 0
+
+
+def handle_static(arguments: argparse.Namespace) -> int:
+    """Roll one rail's static wheel loads across a chord and print the section's extremes."""
+    import numpy as np
+
+    from railbridge.assembly.wheels import wheel_table
+    from railbridge.experimental.static import StringerLine, rolling_envelope
+    from railbridge.io.units import to_si
+    from railbridge.presets import load_train
+
+    spans = tuple(
+        to_si(f"--spans[{index}]", text, "length") for index, text in enumerate(arguments.spans)
+    )
+    line = StringerLine(spans, tuple(arguments.joints))
+    if arguments.section is None:
+        middle = len(spans) // 2
+        section = float(sum(spans[:middle]) + 0.5 * spans[middle])
+    else:
+        section = to_si("--section", arguments.section, "length")
+    if (arguments.modulus is None) != (arguments.inertia is None):
+        raise InputError("--modulus", arguments.modulus, "given together with --inertia")
+    train = load_train(arguments.train)
+    wheels = wheel_table(train)
+    loads = _scale_weights(arguments)
+    if loads is None:
+        loads = list(wheels.static_loads(to_si("--gravity", arguments.gravity, "acceleration")))
+    rail = wheels.rail == 1
+    envelope = rolling_envelope(line, section, np.asarray(loads)[rail], wheels.distance[rail])
+    result: dict[str, Any] = {
+        "train": arguments.train,
+        "spans_m": list(spans),
+        "joints": list(line.joints),
+        "section_m": section,
+        "shear_n": [envelope.shear_min, envelope.shear_max],
+        "moment_n_m": [envelope.moment_min, envelope.moment_max],
+        "deflection_times_ei_n_m3": [
+            envelope.deflection_min_times_ei,
+            envelope.deflection_max_times_ei,
+        ],
+        "front_wheel_at_m": envelope.fronts,
+    }
+    if arguments.modulus is not None:
+        rigidity = to_si("--modulus", arguments.modulus, "pressure") * to_si(
+            "--inertia", arguments.inertia, "second_moment"
+        )
+        result["deflection_m"] = list(envelope.deflection(rigidity))
+    if arguments.json:
+        print(json.dumps(result, indent=1))
+        return 0
+    kip, foot, inch = 4448.2216152605, 0.3048, 0.0254
+    print(
+        f"{arguments.train}, one rail, over spans {', '.join(f'{s:.4g}' for s in spans)} m"
+        f" (joints {list(line.joints) or 'none'}), section {section:.4g} m"
+    )
+    print(
+        f"  shear      {envelope.shear_min / 1e3:9.2f} {envelope.shear_max / 1e3:9.2f} kN"
+        f"   ({envelope.shear_min / kip:.2f}, {envelope.shear_max / kip:.2f} kips)"
+    )
+    print(
+        f"  moment     {envelope.moment_min / 1e3:9.2f} {envelope.moment_max / 1e3:9.2f} kN m"
+        f" ({envelope.moment_min / (kip * foot):.2f}, {envelope.moment_max / (kip * foot):.2f}"
+        " ft-kips)"
+    )
+    if "deflection_m" in result:
+        low, high = result["deflection_m"]
+        print(
+            f"  deflection {low * 1e3:9.3f} {high * 1e3:9.3f} mm"
+            f"   ({low / inch:.4f}, {high / inch:.4f} in; downward positive)"
+        )
+    return 0
+
+
+def _scale_weights(arguments: argparse.Namespace) -> list[float] | None:
+    """The Table 3.1 wheel loads of ``--train`` with ``--static scale``, else None (the
+    caller then uses ``(M_s + M_u) g``); warns when the train has no scale weights."""
+    from railbridge.experimental.tables import scale_wheel_loads
+
+    if arguments.static != "scale":
+        return None
+    loads = scale_wheel_loads(arguments.train)
+    if loads is None:
+        print(
+            f"railbridge: warning: no scale weights for {arguments.train}; using (Ms+Mu) g",
+            file=sys.stderr,
+        )
+    return loads
+
+
+def _optional(text: str | None, field: str, quantity: str) -> float | None:
+    from railbridge.io.units import to_si
+
+    return None if text is None else to_si(field, text, quantity)
 
 
 def handle_synthesize(arguments: argparse.Namespace) -> int:

@@ -8,6 +8,16 @@ zero; a rigid-body movement shows as a residual after it leaves). Per accelerati
 the damping ratio by logarithmic decrement (Eq. 3.4) and the dominant frequency of the free
 vibration after the train has left. A channel that is missing, unmapped or dead is reported
 in one line and the others are still reduced.
+
+Displacement channels also give the rigid-body movement, "the minimum value of displacement
+from the vertical displacement versus time plots" (Section 5.1.3) while the train passes
+over the gauge, the net displacement (maximum less rigid-body movement, Table 5.8), the
+dynamic displacement factors of Section 3.7.3.1 against whichever static references are
+known (``D_compu`` is computed from the span and the static wheel loads by influence lines,
+:func:`railbridge.experimental.static.chord_static_displacement`; ``D_calib`` and
+``D_crawl`` are given), and the bending stress from the net displacement (Table 5.6) when
+the calibrated static stress is given. Load channels give each wheel's impact (Eq. 5.10)
+and the share of wheels under 30 % impact (Table 5.2).
 """
 
 from __future__ import annotations
@@ -23,8 +33,15 @@ import numpy as np
 from railbridge.assembly.wheels import wheel_table
 from railbridge.errors import InputError, RailbridgeError
 from railbridge.experimental.damping import dominant_frequency, fundamental_damping
+from railbridge.experimental.design import bending_stress_from_displacement, impact_percent
 from railbridge.experimental.records import Channel, Record
+from railbridge.experimental.static import chord_static_displacement
+from railbridge.experimental.statistics import dynamic_displacement_factors, share_below_impact
+from railbridge.model.span import Span
 from railbridge.model.train import Train
+
+#: Table 5.2's impact threshold (%).
+IMPACT_THRESHOLD_PERCENT = 30.0
 
 
 @dataclass
@@ -61,6 +78,10 @@ def reduce_record(
     entry_time: float = 0.0,
     circuit_half_width: float = 4 * 0.0254,
     static_loads: list[float] | None = None,
+    span: Span | None = None,
+    calibration_displacement: float | None = None,
+    crawl_displacement: float | None = None,
+    static_stress: float | None = None,
 ) -> Reduction:
     """Reduce ``record`` (see the module docstring).
 
@@ -69,8 +90,26 @@ def reduce_record(
     zone (Section 3.4.1: "a few inches"), used to read each wheel's load as the amplitude of
     the best-fitting triangle rather than as one noisy sample. ``static_loads`` (N, one per
     wheel) are the scale weights the DLFs refer to (Section 3.7.2.1; Table 3.1 for the test
-    trains); by default the train's ``(M_s + M_u) g``.
+    trains); by default the train's ``(M_s + M_u) g``. With ``span`` (its length then replaces
+    ``span_length``) the displacement channels get ``D_compu`` and ``DDF_computed``;
+    ``calibration_displacement`` (m, the static calibration displacement under the heaviest
+    wheel, Table 3.2) gives ``DDF_calibration`` and, with ``static_stress`` (Pa, the bending
+    stress at that displacement), the bending stress; ``crawl_displacement`` (m, the maximum
+    at crawl speed) gives ``DDF_crawl``.
     """
+    if span is not None:
+        span_length = span.length
+    for name, value in (
+        ("calibration_displacement", calibration_displacement),
+        ("crawl_displacement", crawl_displacement),
+        ("static_stress", static_stress),
+    ):
+        if value is not None and not (np.isfinite(value) and value > 0.0):
+            raise InputError(name, value, "a positive value")
+    if static_stress is not None and calibration_displacement is None:
+        raise InputError(
+            "static_stress", static_stress, "given together with the calibration displacement"
+        )
     result = Reduction()
     mapped = {channel.name for channel in channels}
     for name in record.channels:
@@ -140,8 +179,34 @@ def reduce_record(
                             "load_n": peak,
                             "static_n": float(static[wheel]),
                             "dlf": peak / float(static[wheel]),
+                            "impact_percent": impact_percent(peak, float(static[wheel])),
                         }
                     )
+                mine = [w for w in result.wheels if w["channel"] == channel.name]
+                if mine:
+                    summary["dlf_max"] = max(w["dlf"] for w in mine)
+                    summary["share_below_30_percent_impact"] = share_below_impact(
+                        [w["load_n"] for w in mine],
+                        [w["static_n"] for w in mine],
+                        IMPACT_THRESHOLD_PERCENT,
+                    )
+        if channel.quantity == "displacement":
+            summary.update(
+                _displacement_numbers(
+                    channel,
+                    time,
+                    values,
+                    wheels,
+                    static,
+                    speed,
+                    entry_time,
+                    span,
+                    span_length,
+                    calibration_displacement,
+                    crawl_displacement,
+                    static_stress,
+                )
+            )
         if channel.quantity == "acceleration":
             free = values[time > exit_time]
             try:
@@ -155,6 +220,47 @@ def reduce_record(
                 )
         result.channels.append(summary)
     return result
+
+
+def _displacement_numbers(
+    channel: Channel,
+    time: np.ndarray,
+    values: np.ndarray,
+    wheels: Any,
+    static: np.ndarray,
+    speed: float,
+    entry_time: float,
+    span: Span | None,
+    span_length: float,
+    calibration: float | None,
+    crawl: float | None,
+    static_stress: float | None,
+) -> dict[str, Any]:
+    """Rigid-body movement, net displacement, DDFs and bending stress of one displacement
+    channel (downward positive, zeroed)."""
+    gauge = 0.5 * span_length if channel.position is None else channel.position
+    first = entry_time + (gauge + float(wheels.distance.min())) / speed
+    last = entry_time + (gauge + float(wheels.distance.max())) / speed
+    passing = (time >= first) & (time <= last)
+    peak = float(values.max())
+    numbers: dict[str, Any] = {}
+    if passing.any():
+        rigid = max(0.0, float(values[passing].min()))
+        numbers["rigid_body_movement"] = rigid
+        numbers["net_displacement"] = peak - rigid
+    computed = None
+    if span is not None:
+        rail = 1 if channel.location.upper().endswith("L") else 2
+        chord = 1 if span.rail_offsets[rail - 1] <= 0.5 * span.chord_spacing else 2
+        computed = chord_static_displacement(span, wheels, static, chord=chord, section=gauge)
+        numbers["computed_static_displacement"] = computed
+    factors = dynamic_displacement_factors(peak, calibration, computed, crawl)
+    numbers.update({f"ddf_{name}": value for name, value in factors.items()})
+    if static_stress is not None and calibration is not None and "net_displacement" in numbers:
+        numbers["bending_stress_pa"] = bending_stress_from_displacement(
+            numbers["net_displacement"], calibration, static_stress
+        )
+    return numbers
 
 
 def _circuit_peak(time: np.ndarray, values: np.ndarray, half_width: float) -> float:
@@ -179,7 +285,17 @@ def write_reduction(result: Reduction, folder: Path) -> list[Path]:
     written = []
     path = folder / "wheels.csv"
     with path.open("w", newline="", encoding="utf-8") as stream:
-        names = ["channel", "vehicle", "axle", "rail", "time_s", "load_n", "static_n", "dlf"]
+        names = [
+            "channel",
+            "vehicle",
+            "axle",
+            "rail",
+            "time_s",
+            "load_n",
+            "static_n",
+            "dlf",
+            "impact_percent",
+        ]
         writer = csv.DictWriter(stream, fieldnames=names)
         writer.writeheader()
         writer.writerows(result.wheels)

@@ -51,7 +51,8 @@ def synthetic_record(
 
     ``noise`` is the standard deviation of white noise as a fraction of each channel's
     largest value. The truth holds each wheel's load as it passes the gauge, its static load
-    and DLF, the span's damping ratio and damped fundamental frequency.
+    and DLF, the span's damping ratio and damped fundamental frequency, and the midspan
+    displacement maxima (dynamic and static) with their ratio, the run's DDF.
     """
     scenario = replace(scenario, run_out=max(scenario.run_out, 4.0))
     response = simulate(scenario)
@@ -122,12 +123,19 @@ def synthetic_record(
                 "dlf": load / float(static[wheel]),
             }
         )
+    dynamic_max = (response.displacement @ weights.T).max(axis=0)
+    static_max = (response.static_displacement @ weights.T).max(axis=0)
     omega = 2 * np.pi * response.fundamental_frequency
     truth = {
         "wheels": passing,
         "damping_ratio": span.damping_ratio,
         "damped_frequency_hz": float(omega * np.sqrt(1 - span.damping_ratio**2) / (2 * np.pi)),
         "train_exit_time_s": (span.length + scenario.train.length) / scenario.speed,
+        # midspan of chord 1 (disp_L) and chord 2 (disp_R): the dynamic maximum, the static
+        # maximum of the same run (Section 4.5.3 j) and their ratio, the run's DDF
+        "displacement_max_mm": (dynamic_max / MM).tolist(),
+        "static_displacement_max_mm": (static_max / MM).tolist(),
+        "ddf": (dynamic_max / static_max).tolist(),
     }
     return SyntheticRecord(Record(time=time, channels=record), channels, truth)
 

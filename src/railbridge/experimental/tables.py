@@ -1,21 +1,26 @@
 """Regenerate the thesis's field-test tables that its text allows (``railbridge field
-reproduce``): calibration stiffnesses (Table 3.2), Talbot track moduli (3.9), damping
-statistics (3.13, 3.14), design DLFs (5.3) and bending stresses (5.6)."""
+reproduce``): calibration stiffnesses (Table 3.2), Talbot track moduli (3.9), the static
+moving-load analysis (3.12, in part), damping statistics (3.13, 3.14), computed static
+displacements (5.1), design DLFs (5.3), bending stresses (5.6) and the ratio tables (5.7A,
+5.8A, 5.10, 5.11); and put our rolling-load analysis beside the rest of Table 3.12."""
 
 from __future__ import annotations
 
+import math
 import statistics
 import tomllib
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any
 
+from railbridge.errors import InputError
 from railbridge.experimental.calibration import stiffness, talbot_track_modulus
 from railbridge.experimental.design import (
     area_dlf,
     bending_stress_from_displacement,
     talbot_dlf,
 )
+from railbridge.experimental.static import StringerLine, point_load_deflection, rolling_envelope
 
 MM = 1.0 / 25.4  # in per mm
 
@@ -171,8 +176,16 @@ def reproduce_field() -> list[FieldRow]:
                 round(stress, 2),
             )
         )
+    rows.extend(table_5_1_rows())
+    rows.extend(table_3_12_rows()[0])
     rows.extend(ratio_rows())
     return rows
+
+
+def compared_field() -> list[FieldRow]:
+    """Values we compute by the thesis's stated method but that do not regenerate the
+    printed ones (Table 3.12's deflections and continuous spans), beside them."""
+    return table_3_12_rows()[1]
 
 
 def _rows_by_speed(rows: list[list[float]]) -> dict[int, list[float]]:
@@ -256,6 +269,167 @@ def not_regenerated() -> dict[str, str]:
 
 
 LBF = 4.4482216152605
+INCH = 0.0254
+KIP = 1000.0 * LBF
+PSI = LBF / INCH**2
+
+#: The modulus of elasticity behind Table 3.12's mm column (its printed value was lost in the
+#: OCR; every mm value but two OCR-damaged ones is |deflection| / (E I) with this E).
+TABLE_3_12_MODULUS_PSI = 1.75e6
+TABLE_3_12_INERTIA_IN4 = {"without jack stringers": 10095.04, "with jack stringers": 12616.30}
+
+
+def table_5_1_rows() -> list[FieldRow]:
+    """Table 5.1's computed static displacements: one wheel of 31.73 kips at midspan."""
+    block = field_tables()["table_5_1"]
+    rows = []
+    for row in block["rows"]:
+        deflection = point_load_deflection(
+            block["load_kips"] * KIP,
+            row["span_in"] * INCH,
+            block["modulus_psi"] * PSI,
+            row["moment_of_inertia_in4"] * INCH**4,
+        )
+        rows.append(
+            FieldRow(
+                "5.1",
+                row["case"],
+                "computed",
+                "static midspan displacement, one wheel at midspan",
+                "mm",
+                row["computed"],
+                round(deflection * 1000.0, 4),
+            )
+        )
+    return rows
+
+
+def thesis_wheels(train_name: str, rounding_kips: float | None = None) -> tuple[Any, Any]:
+    """The wheel loads (N) of one rail of a thesis test train from its scale weights (Table
+    3.1), optionally rounded to ``rounding_kips``, and their distances behind the first
+    wheel (m) from the train's preset (Table 4.2)."""
+    import numpy as np
+
+    from railbridge.assembly.wheels import wheel_table
+    from railbridge.presets import load_train
+
+    wheels = wheel_table(load_train(train_name))
+    loads = scale_wheel_loads(train_name)
+    if loads is None:
+        raise InputError("train", train_name, "a test train of thesis Table 3.1")
+    rail = wheels.rail == wheels.rail[0]
+    p = np.asarray(loads)[rail]
+    if rounding_kips is not None:
+        p = np.round(p / (rounding_kips * KIP)) * rounding_kips * KIP
+    return p, wheels.distance[rail]
+
+
+#: Our reading of how the printed simple-span shears and moments were computed.
+TABLE_3_12_RECONSTRUCTION = {"step_ft": 1.0, "rounding_kips": 0.1}
+
+
+def table_3_12_rows(resolution: float = 0.0025) -> tuple[list[FieldRow], list[FieldRow]]:
+    """Table 3.12 two ways: (regenerated, compared).
+
+    *Regenerated*: the simple spans' shears and moments with the train stepped one foot at a
+    time from the support and wheel loads rounded to 0.1 kip (:data:`TABLE_3_12_RECONSTRUCTION`).
+    *Compared*: every printed value beside the rolling-load analysis the text describes
+    (Table 3.1 wheel loads at the spacings of Table 4.2, rolled ``resolution`` m at a time over
+    the simple, three- and four-span continuous chords).
+    """
+    block = field_tables()["table_3_12"]
+    regenerated: list[FieldRow] = []
+    compared: list[FieldRow] = []
+    step = TABLE_3_12_RECONSTRUCTION["step_ft"] * 12.0 * INCH
+    for bridge in block["bridges"]:
+        line = StringerLine(tuple(s * INCH for s in bridge["spans_in"]))
+        section = bridge["section_in"] * INCH
+        for train in ("uppal1990-test-train-1", "uppal1990-test-train-2"):
+            printed = bridge[train]
+            case = f"train {train.rsplit('-', 1)[-1]}, {bridge['name']}"
+            loads, distances = thesis_wheels(train)
+            ours = rolling_envelope(line, section, loads, distances, resolution)
+            if len(bridge["spans_in"]) == 1:
+                grid = rolling_envelope(
+                    line,
+                    section,
+                    *thesis_wheels(train, TABLE_3_12_RECONSTRUCTION["rounding_kips"]),
+                    resolution=step,
+                    wheels_at_section=False,
+                )
+                shear, moment = printed[0][0], printed[0][1]
+                regenerated.append(
+                    FieldRow(
+                        "3.12",
+                        case,
+                        "shear",
+                        "largest midspan shear, magnitude (1 ft steps, loads to 0.1 kip)",
+                        "kips",
+                        abs(shear),
+                        round(max(-grid.shear_min, grid.shear_max) / KIP, 4),
+                    )
+                )
+                regenerated.append(
+                    FieldRow(
+                        "3.12",
+                        case,
+                        "moment",
+                        "largest midspan moment (1 ft steps, loads to 0.1 kip)",
+                        "ft-kips",
+                        moment,
+                        round(grid.moment_max / (KIP * 12.0 * INCH), 4),
+                    )
+                )
+            compared.extend(_table_3_12_compared(case, printed, ours))
+    return regenerated, compared
+
+
+def _table_3_12_compared(case: str, printed: list[list[float]], ours: Any) -> list[FieldRow]:
+    """Printed Table 3.12 values (thesis signs: downward deflection negative) beside our
+    rolling-load envelope; shears by magnitude."""
+    foot_kip = KIP * 12.0 * INCH
+    kip_in3 = KIP * INCH**3 * 1000.0  # the printed "in^3 x 1000 / EI" unit, kips
+    shears = sorted((-ours.shear_min, ours.shear_max), reverse=True)
+    if len(printed) == 1:
+        extremes = [("largest", shears[0], ours.moment_max, -ours.deflection_max_times_ei)]
+    else:
+        extremes = [
+            ("negative", shears[0], ours.moment_min, -ours.deflection_max_times_ei),
+            ("positive", shears[1], ours.moment_max, -ours.deflection_min_times_ei),
+        ]
+    rows = []
+    for values, (which, shear, moment, deflection) in zip(printed, extremes, strict=True):
+        quantities = [
+            ("shear", f"{which} midspan shear, magnitude", "kips", abs(values[0]), shear / KIP),
+            ("moment", f"{which} midspan moment", "ft-kips", values[1], moment / foot_kip),
+            (
+                "deflection",
+                f"{which} midspan EI x deflection / 1000 (down negative)",
+                "kips in^3",
+                values[2],
+                deflection / kip_in3,
+            ),
+        ]
+        for column, (label, inertia) in zip(
+            ("deflection_mm", "deflection_mm_jack"), TABLE_3_12_INERTIA_IN4.items(), strict=True
+        ):
+            flexural_rigidity = TABLE_3_12_MODULUS_PSI * PSI * inertia * INCH**4
+            quantities.append(
+                (
+                    column,
+                    f"{which} midspan deflection, {label}, E = 1.75e6 psi (down negative)",
+                    "mm",
+                    values[3 if column == "deflection_mm" else 4],
+                    deflection / flexural_rigidity * 1000.0,
+                )
+            )
+        for column, quantity, unit, thesis, railbridge in quantities:
+            if math.isnan(thesis):
+                continue
+            rows.append(
+                FieldRow("3.12", case, column, quantity, unit, thesis, round(railbridge, 4))
+            )
+    return rows
 
 
 def scale_wheel_loads(train_name: str, vehicles: int | None = None) -> list[float] | None:
