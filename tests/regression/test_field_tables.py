@@ -152,13 +152,28 @@ def test_scale_weights_give_the_heaviest_wheel_of_section_3_6_1() -> None:
     assert scale_wheel_loads("not-a-thesis-train") is None
 
 
-def test_measured_against_predicted_tables_5_7_to_5_9() -> None:
+def test_measured_against_predicted_tables_5_7_to_5_11() -> None:
     # The measured column is Table 5.8's S2 net displacement at 50 mph (6.33 mm, left rail);
     # the legacy prediction beside it is Table 4.3's 5.20 mm (reproduced within 1 %).
     from railbridge.experimental.compare import measured_vs_predicted
 
     rows = measured_vs_predicted(workers=1)
-    assert {row.table for row in rows} == {"5.7", "5.8", "5.9"}
+    assert {row.table for row in rows} == {"5.7", "5.8", "5.9", "5.7A", "5.8A", "5.10", "5.11"}
+    # Tables 5.10, 5.11: the largest ratio to 1 mph over 1-50 mph. The legacy fidelity's for
+    # S2 must be the thesis's own predicted maxima (1.28, 1.18): they are the 50 mph ratios,
+    # and it reproduces Table 4.3's 1 and 50 mph maxima within 1 %, i.e. the ratios within
+    # 0.015. (S3's loads at 50 mph are not
+    # reproduced, docs/errata.md, so its Table 5.10 value is not checked.)
+    largest = {
+        (r.table, r.bridge): r for r in rows if r.table in ("5.10", "5.11") and r.speed_mph is None
+    }
+    assert largest[("5.10", "uppal1990-open-deck-s2")].dytmopn_1990 == pytest.approx(
+        1.28, abs=0.015
+    )
+    assert largest[("5.11", "uppal1990-open-deck-s2")].dytmopn_1990 == pytest.approx(
+        1.18, abs=0.015
+    )
+    assert largest[("5.11", "uppal1990-open-deck-s2")].measured == 1.57
     (row,) = [
         r
         for r in rows

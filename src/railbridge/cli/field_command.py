@@ -36,7 +36,7 @@ def register(commands: Any) -> None:
     reproduce.add_argument("--out", help="also write the rows as CSV files in this folder")
     reproduce.set_defaults(handler=handle_reproduce)
     compare = actions.add_parser(
-        "compare", help="measured maxima (Tables 5.7-5.9) beside our predictions"
+        "compare", help="measured maxima and their ratios (Tables 5.7-5.11) beside our predictions"
     )
     compare.add_argument("--json", action="store_true", help='print {"rows": [...]}')
     compare.set_defaults(handler=handle_compare)
@@ -346,12 +346,12 @@ def handle_compare(arguments: argparse.Namespace) -> int:
         print(json.dumps({"rows": [row.as_dict() for row in rows]}, indent=1))
         return 0
     print(
-        f"{'table':5s} {'span':26s} {'mph':>3s} {'column':10s} {'quantity':30s} {'unit':4s}"
+        f"{'table':5s} {'span':26s} {'mph':>4s} {'column':10s} {'quantity':30s} {'unit':4s}"
         f" {'measured':>8s} {'dytmopn':>8s} {'physical':>8s}"
     )
     for row in rows:
         print(
-            f"{row.table:5s} {row.bridge:26s} {row.speed_mph:3d} {row.column:10s}"
+            f"{row.table:5s} {row.bridge:26s} {row.speed_mph or '1-50':>4} {row.column:10s}"
             f" {row.quantity[:30]:30s} {row.unit:4s} {row.measured:8.2f}"
             f" {row.dytmopn_1990:8.2f} {row.physical:8.2f}"
         )

@@ -1,10 +1,12 @@
-"""Measured against predicted (thesis Tables 5.7-5.9): the field maxima at midspan beside
-railbridge's runs of the same crossings in both fidelity levels."""
+"""Measured against predicted (thesis Tables 5.7-5.11): the field maxima at midspan, their
+ratios to the 1 mph values and the largest ratios over speed, beside railbridge's runs of
+the same crossings in both fidelity levels."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from railbridge.experimental.tables import field_tables
 from railbridge.reproduce.chapter4 import CaseSpec, run_cases, thesis_value
@@ -21,7 +23,7 @@ class ComparisonRow:
 
     table: str
     bridge: str
-    speed_mph: int
+    speed_mph: int | None  # None: the largest over 1-50 mph (Tables 5.10, 5.11)
     column: str
     quantity: str
     unit: str
@@ -38,7 +40,7 @@ class ComparisonRow:
 
 
 def measured_vs_predicted(workers: int = 1) -> list[ComparisonRow]:
-    """Tables 5.7, 5.8 and 5.9 with our predictions (test train no. 2, g = 386.4 in/s²)."""
+    """Tables 5.7-5.11 with our predictions (test train no. 2, g = 386.4 in/s²)."""
     data = field_tables()
     cases = {}
     for bridge in ("uppal1990-ballast-deck-s3", "uppal1990-open-deck-s2"):
@@ -84,4 +86,62 @@ def measured_vs_predicted(workers: int = 1) -> list[ComparisonRow]:
                             round(thesis_value(physical, quantity, column), 3),
                         )
                     )
+    rows.extend(_ratio_rows(data, cases, results))
+    return rows
+
+
+def _ratio_rows(
+    data: dict[str, Any], cases: dict[tuple[str, int], CaseSpec], results: dict[Any, Any]
+) -> list[ComparisonRow]:
+    """Tables 5.7A and 5.8A (maxima at a speed over those at 1 mph, per rail and their
+    mean) and 5.10, 5.11 (the largest of those over speed: of the average for the
+    prediction, of either rail for the measurement, as the thesis takes them)."""
+    rows: list[ComparisonRow] = []
+    specs = (
+        ("5.7A", "5.10", "maximum wheel-rail load", "L_d/L_crawl"),
+        ("5.8A", "5.11", "maximum midspan displacement", "D_d/D_crawl"),
+    )
+    for table, summary_table, quantity, label in specs:
+        for bridge in ("uppal1990-ballast-deck-s3", "uppal1990-open-deck-s2"):
+            best = {"dytmopn-1990": 1.0, "physical": 1.0}
+            for entry in data[f"table_{table.replace('.', '_').lower()}"][bridge]:
+                speed = int(entry[0])
+                ours: dict[str, list[float]] = {}
+                for fidelity in best:
+                    now = results[(cases[(bridge, speed)].key(), fidelity)]
+                    crawl = results[(cases[(bridge, 1)].key(), fidelity)]
+                    sides = [
+                        thesis_value(now, quantity, side) / thesis_value(crawl, quantity, side)
+                        for side in ("left rail", "right rail")
+                    ]
+                    ours[fidelity] = [*sides, 0.5 * (sides[0] + sides[1])]
+                    best[fidelity] = max(best[fidelity], ours[fidelity][2])
+                for index, column in enumerate(("left rail", "right rail", "average")):
+                    rows.append(
+                        ComparisonRow(
+                            table,
+                            bridge,
+                            speed,
+                            column,
+                            label,
+                            "-",
+                            float(entry[4 + index]),
+                            round(ours["dytmopn-1990"][index], 4),
+                            round(ours["physical"][index], 4),
+                        )
+                    )
+            measured = data[f"table_{summary_table.replace('.', '_')}"][bridge][1]
+            rows.append(
+                ComparisonRow(
+                    summary_table,
+                    bridge,
+                    None,
+                    "largest",
+                    f"maximum {label}, 1-50 mph",
+                    "-",
+                    float(measured),
+                    round(best["dytmopn-1990"], 4),
+                    round(best["physical"], 4),
+                )
+            )
     return rows
