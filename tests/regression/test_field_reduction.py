@@ -290,6 +290,7 @@ def test_cli_reduce_with_static_references(
     displacement = next(c for c in summary if c["channel"] == "disp_L")
     for key in ("ddf_computed", "ddf_calibration", "net_displacement", "bending_stress_pa"):
         assert key in displacement
+    assert (tmp_path / "out" / "displacements.png").stat().st_size > 0
     capsys.readouterr()
     assert main([*arguments, "--static-stress", "691.11 psi"]) == 2
     err = capsys.readouterr().err.strip()

@@ -51,6 +51,9 @@ class Reduction:
     wheels: list[dict[str, Any]] = field(default_factory=list)
     channels: list[dict[str, Any]] = field(default_factory=list)
     problems: list[str] = field(default_factory=list)
+    time: np.ndarray | None = None
+    #: the zeroed displacement traces (m, downward positive), for the plot
+    displacements: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 def _baseline(
@@ -191,6 +194,8 @@ def reduce_record(
                         IMPACT_THRESHOLD_PERCENT,
                     )
         if channel.quantity == "displacement":
+            result.time = time
+            result.displacements[channel.name] = values
             summary.update(
                 _displacement_numbers(
                     channel,
@@ -279,8 +284,8 @@ def _circuit_peak(time: np.ndarray, values: np.ndarray, half_width: float) -> fl
 
 
 def write_reduction(result: Reduction, folder: Path) -> list[Path]:
-    """``wheels.csv``, ``channels.json`` and ``problems.txt`` (and a DLF plot if matplotlib
-    is installed) in ``folder``."""
+    """``wheels.csv``, ``channels.json`` and ``problems.txt`` (and, if matplotlib is
+    installed, ``dlf.png`` and ``displacements.png``) in ``folder``."""
     folder.mkdir(parents=True, exist_ok=True)
     written = []
     path = folder / "wheels.csv"
@@ -307,11 +312,15 @@ def write_reduction(result: Reduction, folder: Path) -> list[Path]:
     path.write_text("".join(f"{line}\n" for line in result.problems), encoding="utf-8")
     written.append(path)
     try:
-        from railbridge.plotting.field import plot_wheel_dlf
+        from railbridge.plotting.field import plot_displacements, plot_wheel_dlf
 
         path = folder / "dlf.png"
         plot_wheel_dlf(result.wheels, path)
         written.append(path)
+        if result.displacements and result.time is not None:
+            path = folder / "displacements.png"
+            plot_displacements(result.time, result.displacements, result.channels, path)
+            written.append(path)
     except (ImportError, RailbridgeError):
         pass
     return written

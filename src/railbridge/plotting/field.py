@@ -24,3 +24,26 @@ def plot_wheel_dlf(wheels: list[dict[str, Any]], path: Path) -> None:
     figure.tight_layout()
     figure.savefig(path, dpi=120)
     plt.close(figure)
+
+
+def plot_displacements(
+    time: Any, traces: dict[str, Any], channels: list[dict[str, Any]], path: Path
+) -> None:
+    """Zeroed displacement traces (mm, downward positive) with their maximum and rigid-body
+    movement marked, after the thesis's Figures 5.7 and 5.8."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(figsize=(7, 3.5))
+    numbers = {row["channel"]: row for row in channels}
+    for name, values in traces.items():
+        (line,) = axes.plot(time, 1e3 * values, linewidth=0.8, label=name)
+        row = numbers.get(name, {})
+        if "rigid_body_movement" in row:
+            axes.axhline(1e3 * row["rigid_body_movement"], color=line.get_color(), linestyle=":")
+    axes.invert_yaxis()
+    axes.set_xlabel("time (s)")
+    axes.set_ylabel("displacement (mm, down)")
+    axes.set_title("dotted: rigid-body movement", fontsize=8)
+    axes.legend(fontsize=7)
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
