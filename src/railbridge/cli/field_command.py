@@ -266,25 +266,26 @@ def handle_static(arguments: argparse.Namespace) -> int:
     if arguments.json:
         print(json.dumps(result, indent=1))
         return 0
-    kip, foot, inch = 4448.2216152605, 0.3048, 0.0254
+    from railbridge.io.units import FOOT, INCH, KIP
+
     print(
         f"{arguments.train}, one rail, over spans {', '.join(f'{s:.4g}' for s in spans)} m"
         f" (joints {list(line.joints) or 'none'}), section {section:.4g} m"
     )
     print(
         f"  shear      {envelope.shear_min / 1e3:9.2f} {envelope.shear_max / 1e3:9.2f} kN"
-        f"   ({envelope.shear_min / kip:.2f}, {envelope.shear_max / kip:.2f} kips)"
+        f"   ({envelope.shear_min / KIP:.2f}, {envelope.shear_max / KIP:.2f} kips)"
     )
     print(
         f"  moment     {envelope.moment_min / 1e3:9.2f} {envelope.moment_max / 1e3:9.2f} kN m"
-        f" ({envelope.moment_min / (kip * foot):.2f}, {envelope.moment_max / (kip * foot):.2f}"
+        f" ({envelope.moment_min / (KIP * FOOT):.2f}, {envelope.moment_max / (KIP * FOOT):.2f}"
         " ft-kips)"
     )
     if "deflection_m" in result:
         low, high = result["deflection_m"]
         print(
             f"  deflection {low * 1e3:9.3f} {high * 1e3:9.3f} mm"
-            f"   ({low / inch:.4f}, {high / inch:.4f} in; downward positive)"
+            f"   ({low / INCH:.4f}, {high / INCH:.4f} in; downward positive)"
         )
     return 0
 

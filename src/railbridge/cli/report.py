@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+from railbridge.io.units import KIP
 from railbridge.model.scenario import Scenario
 from railbridge.post.summary import Summary
-
-KIP = 4448.2216152605
 
 
 def summary_text(scenario: Scenario, summary: Summary) -> str:

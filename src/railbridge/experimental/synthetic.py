@@ -17,13 +17,12 @@ from typing import Any
 import numpy as np
 
 from railbridge.experimental.records import Channel, Record
+from railbridge.io.units import KIP, MM
+from railbridge.io.units import STANDARD_GRAVITY as G0
 from railbridge.model.scenario import Scenario
 from railbridge.post.midspan import midspan_weights
 from railbridge.solve.simulate import simulate
 
-KIP = 4448.2216152605
-MM = 1e-3
-G0 = 9.80665
 #: Half-width of the shear-load circuit's influence zone (Section 3.4.1: "a few inches").
 CIRCUIT_HALF_WIDTH = 4 * 0.0254
 

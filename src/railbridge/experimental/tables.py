@@ -21,8 +21,7 @@ from railbridge.experimental.design import (
     talbot_dlf,
 )
 from railbridge.experimental.static import StringerLine, point_load_deflection, rolling_envelope
-
-MM = 1.0 / 25.4  # in per mm
+from railbridge.io.units import FOOT, INCH, KIP, LBF, MM, PSI
 
 
 @dataclass(frozen=True)
@@ -54,7 +53,7 @@ def reproduce_field() -> list[FieldRow]:
     rows: list[FieldRow] = []
     t32 = data["table_3_2"]
     for row in t32["rows"]:
-        ours = stiffness(t32["load_kips"], row["deflection_mm"] * MM)
+        ours = stiffness(t32["load_kips"], row["deflection_mm"] * MM / INCH)
         rows.append(
             FieldRow(
                 "3.2",
@@ -69,7 +68,8 @@ def reproduce_field() -> list[FieldRow]:
     t39 = data["table_3_9"]
     rail_ei = t39["rail_modulus_psi"] * t39["rail_moment_of_inertia_in4"]
     for row in t39["rows"]:
-        ours = talbot_track_modulus(t32["load_kips"] * 1000.0, row["deflection_mm"] * MM, rail_ei)
+        deflection_in = row["deflection_mm"] * MM / INCH
+        ours = talbot_track_modulus(t32["load_kips"] * 1000.0, deflection_in, rail_ei)
         rows.append(
             FieldRow(
                 "3.9",
@@ -268,11 +268,6 @@ def not_regenerated() -> dict[str, str]:
     return dict(field_tables()["not_regenerated"])
 
 
-LBF = 4.4482216152605
-INCH = 0.0254
-KIP = 1000.0 * LBF
-PSI = LBF / INCH**2
-
 #: The modulus of elasticity behind Table 3.12's mm column (its printed value was lost in the
 #: OCR; every mm value but two OCR-damaged ones is |deflection| / (E I) with this E).
 TABLE_3_12_MODULUS_PSI = 1.75e6
@@ -377,7 +372,7 @@ def table_3_12_rows(resolution: float = 0.0025) -> tuple[list[FieldRow], list[Fi
                         "largest midspan moment (1 ft steps, loads to 0.1 kip)",
                         "ft-kips",
                         moment,
-                        round(grid.moment_max / (KIP * 12.0 * INCH), 4),
+                        round(grid.moment_max / (KIP * FOOT), 4),
                     )
                 )
             compared.extend(_table_3_12_compared(case, printed, ours))
@@ -387,7 +382,7 @@ def table_3_12_rows(resolution: float = 0.0025) -> tuple[list[FieldRow], list[Fi
 def _table_3_12_compared(case: str, printed: list[list[float]], ours: Any) -> list[FieldRow]:
     """Printed Table 3.12 values (thesis signs: downward deflection negative) beside our
     rolling-load envelope; shears by magnitude."""
-    foot_kip = KIP * 12.0 * INCH
+    foot_kip = KIP * FOOT
     kip_in3 = KIP * INCH**3 * 1000.0  # the printed "in^3 x 1000 / EI" unit, kips
     shears = sorted((-ours.shear_min, ours.shear_max), reverse=True)
     if len(printed) == 1:

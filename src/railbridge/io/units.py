@@ -13,6 +13,15 @@ import pint
 
 from railbridge.errors import InputError
 
+# The thesis's units, exactly in SI, for code that reads or prints its tables.
+LBF = 4.4482216152605  # N
+KIP = 1000.0 * LBF  # N
+INCH = 0.0254  # m
+FOOT = 12.0 * INCH  # m
+PSI = LBF / INCH**2  # Pa
+MM = 1e-3  # m
+STANDARD_GRAVITY = 9.80665  # m/s², g of the accelerometers' "g"
+
 #: Dimensions railbridge asks for, with the SI unit each is converted to.
 DIMENSIONS: dict[str, tuple[str, str]] = {
     "length": ("[length]", "m"),

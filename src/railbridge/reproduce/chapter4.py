@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 from importlib import resources
 from typing import Any
 
-from railbridge.io.units import to_si
+from railbridge.io.units import KIP, MM, to_si
 from railbridge.model.scenario import (
     THESIS_GRAVITY,
     Fidelity,
@@ -29,8 +29,6 @@ from railbridge.solve.simulate import simulate
 
 TRAIN = "uppal1990-test-train-2"
 FIDELITIES: tuple[Fidelity, Fidelity] = ("dytmopn-1990", "physical")
-KIP = 4448.2216152605
-MM = 1e-3
 
 SIDES = ("left rail", "right rail", "average")
 ACCELERATION_COLUMNS = (
