@@ -140,7 +140,8 @@ def test_four_unequal_spans_against_finite_elements() -> None:
 )
 def test_maxwell_reciprocity(spans: list[float], a: float, b: float) -> None:
     # Betti-Maxwell: the deflection at a under a unit load at b equals that at b under a unit
-    # load at a, for any continuous line.
+    # load at a, for any continuous line. 1e-7: round-off of the redundant-reaction solve,
+    # whose flexibility matrix grows ill-conditioned with five short and long spans mixed.
     line = StringerLine(tuple(spans))
     xa, xb = a * line.length, b * line.length
     first = line.influence(xa, [xb]).deflection_times_ei[0]
@@ -152,6 +153,9 @@ def test_rolling_two_loads_over_a_simple_span() -> None:
     # Two equal loads s apart on a simple span: the largest midspan moment is
     # max(PL/4, P(L - s)/2) (the moment influence line is a triangle); the largest midspan
     # deflection is with the pair straddling midspan, 2 P b (3L² - 4b²)/48, b = (L - s)/2.
+    # Moment to 1e-4, deflection to 1e-6: the 0.1 mm step can miss the straddling position
+    # by half a step, a first-order error at a kink of the moment sum where both loads are
+    # off the section, second-order at the smooth top of the deflection.
     length, load = 3.66, 1000.0
     for spacing in (0.5, 1.2, 2.5):
         envelope = rolling_envelope(
