@@ -2,8 +2,17 @@
 
 Both solve the same equations with the same step rules; the fast solver only orders the work
 differently (banded span with rotations, vehicles by Schur complement; or the dense legacy
-system with constant parts formed once). They must agree to 1e-9 relative to each history's
-largest value (round-off of the different factorizations is ~1e-11 here).
+system with constant parts formed once), so they differ by round-off alone.
+
+The bound is derived, not chosen. Each step solves ``A z = b`` with the effective matrix
+``A = K + M/(βΔt²) + γC/(βΔt)``; two backward-stable solvers of it agree to about ``ε κ(A)``
+relative (Higham 2002, *Accuracy and Stability of Numerical Algorithms*, Thm. 7.2), and a
+stable one-step recurrence adds the local errors of ``N`` steps at most linearly. So every
+history must agree to ``N ε κ(A)`` of its largest value, with ``κ`` the 2-norm condition number
+of ``A`` at ``t = 0``. Measured: the worst case (40 segments, damped suspensions, γ = 0.6) uses
+5 % of that bound, the others under 2 %; the bound itself is 5e-9 to 2e-8 relative, so any
+error of substance (a term missing from one solver) cannot hide under it. The former bare
+bound of 1e-9 was exceeded by round-off alone (1.03e-9) with SciPy 1.17.1; 1.16.3 passed.
 """
 
 from __future__ import annotations
@@ -22,7 +31,7 @@ from railbridge.model import (
     Train,
     VehicleState,
 )
-from railbridge.solve.simulate import simulate
+from railbridge.solve.simulate import formulation_for, open_run, simulate
 from tests.conftest import thesis_scenario
 
 HISTORIES = (
@@ -37,15 +46,32 @@ HISTORIES = (
 )
 
 
+def round_off_bound(scenario: Scenario) -> float:
+    """``N ε κ(A)``: the relative disagreement round-off alone can cause (module docstring)."""
+    form = formulation_for(scenario)
+    matrices = open_run(form).matrices
+    dt = scenario.time_step
+    spec = scenario.integrator
+    beta, gamma = (spec.beta, spec.gamma) if spec.method == "newmark" else (0.25, 0.5)
+    effective = (
+        matrices.stiffness
+        + matrices.mass / (beta * dt * dt)
+        + form.damping(matrices) * gamma / (beta * dt)
+    )
+    condition = float(np.linalg.cond(effective))
+    return form.step_count() * np.finfo(float).eps * condition
+
+
 def assert_same(scenario: Scenario) -> None:
     fast = simulate(scenario, solver="fast")
     reference = simulate(scenario, solver="reference")
+    bound = round_off_bound(scenario)
     for name in HISTORIES:
         a = getattr(fast, name)
         b = getattr(reference, name)
         np.testing.assert_array_equal(np.isnan(a), np.isnan(b))
         scale = np.nanmax(np.abs(b))
-        assert np.nanmax(np.abs(a - b)) <= 1e-9 * scale, name
+        assert np.nanmax(np.abs(a - b)) <= bound * scale, name
 
 
 def cases(span: Span, train: Train) -> list[tuple[str, Scenario]]:
