@@ -43,11 +43,20 @@ def figure_file(option: str, value: str) -> Path:
     exist, a path that names a folder or a symbolic link. Replacing an existing file is said on
     standard error.
     """
+    return output_file(option, value, FIGURE_FORMATS, "a figure file")
+
+
+def output_file(option: str, value: str, formats: tuple[str, ...], what: str) -> Path:
+    """The file ``value`` of ``option``, whose extension must be one of ``formats``.
+
+    The checks of :func:`figure_file` for any kind of output file (``what``, e.g. ``"a
+    figure file"``, names it in the message).
+    """
     path = Path(value)
-    allowed = ", ".join(f".{suffix}" for suffix in FIGURE_FORMATS)
+    allowed = ", ".join(f".{suffix}" for suffix in formats)
     suffix = path.suffix.lower().lstrip(".")
-    if suffix not in FIGURE_FORMATS:
-        raise InputError(option, value, f"a figure file name ending in one of {allowed}")
+    if suffix not in formats:
+        raise InputError(option, value, f"{what} name ending in one of {allowed}")
     if path.is_symlink():
         raise InputError(option, value, "a file path that is not a symbolic link")
     if path.is_dir():

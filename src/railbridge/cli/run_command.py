@@ -8,8 +8,15 @@ import sys
 from dataclasses import replace
 from typing import Any
 
+from railbridge.cli.paths import figure_file, output_file
 from railbridge.io.scenario_file import read_scenario_file, scenario_from_document
 from railbridge.model.scenario import Scenario
+from railbridge.results.describe import (
+    HISTORY_FORMATS,
+    histories_format,
+    railbridge_version,
+    scenario_record,
+)
 from railbridge.solve.simulate import simulate
 
 DEFAULT_BRIDGE = "uppal1990-open-deck-s2"
@@ -42,8 +49,18 @@ def register(commands: Any) -> None:
         default="fast",
         help="fast (default) or the reference dense re-form-and-solve loop",
     )
-    parser.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    parser.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object (SI units): the summary, the scenario and the version",
+    )
     parser.add_argument("--plot", metavar="FILE.png", help="plot midspan histories to FILE")
+    parser.add_argument(
+        "--histories",
+        metavar="FILE.csv",
+        help="write every time history to FILE (.csv, or .parquet with pyarrow), one row per "
+        "instant, SI units in the column names (e.g. chord1_node5_displacement_m)",
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     parser.set_defaults(handler=handle)
 
@@ -89,31 +106,63 @@ def scenario_from_arguments(arguments: argparse.Namespace) -> Scenario:
     return scenario
 
 
-def _progress(fraction: float) -> None:
-    print(
-        f"\rrunning: {100 * fraction:5.1f} %",
-        end="" if fraction < 1 else "\n",
-        file=sys.stderr,
-        flush=True,
-    )
+class _Progress:
+    """Progress on standard error: a ``\\r`` percentage on a terminal, otherwise (a log file,
+    a pipe) one line each time another tenth of the run is done."""
+
+    def __init__(self, terminal: bool) -> None:
+        self.terminal = terminal
+        self.tenths = 0
+
+    def __call__(self, fraction: float) -> None:
+        if self.terminal:
+            end = "" if fraction < 1 else "\n"
+            print(f"\rrunning: {100 * fraction:5.1f} %", end=end, file=sys.stderr, flush=True)
+            return
+        tenths = int(10 * fraction + 1e-9)
+        if tenths > self.tenths:
+            self.tenths = tenths
+            print(f"running: {100 * fraction:3.0f} %", file=sys.stderr, flush=True)
 
 
 def handle(arguments: argparse.Namespace) -> int:
-    """Run and report."""
+    """Check the output paths, run, and report."""
+    plot = figure_file("--plot", arguments.plot) if arguments.plot else None
+    histories = None
+    if arguments.histories:
+        histories_format(arguments.histories, "--histories")
+        histories = output_file(
+            "--histories", arguments.histories, HISTORY_FORMATS, "a histories file"
+        )
     scenario = scenario_from_arguments(arguments)
-    quiet = arguments.quiet or arguments.json or not sys.stderr.isatty()
-    response = simulate(scenario, progress=None if quiet else _progress, solver=arguments.solver)
+    quiet = arguments.quiet or arguments.json
+    progress = None if quiet else _Progress(sys.stderr.isatty())
+    response = simulate(scenario, progress=progress, solver=arguments.solver)
     summary = response.summary()
     for line in (*summary.warnings, *summary.lift_off):
         print(f"railbridge: warning: {line}", file=sys.stderr)
-    if arguments.plot:
-        response.plot(arguments.plot)
+    record = scenario_record(scenario, solver=arguments.solver)
+    written: list[str] = []
+    if plot is not None:
+        response.plot(plot)
+        written.append(str(plot))
+    if histories is not None:
+        response.write_histories(histories, metadata=record)
+        written.append(str(histories))
     if arguments.json:
-        print(json.dumps(summary.to_dict(), indent=2))
+        document = {
+            **summary.to_dict(),
+            "scenario": record,
+            "railbridge_version": railbridge_version(),
+            "written": written,
+        }
+        print(json.dumps(document, indent=2))
         return 0
     from railbridge.cli.report import summary_text
 
     print(summary_text(scenario, summary))
-    if arguments.plot:
-        print(f"plot written to {arguments.plot}")
+    if plot is not None:
+        print(f"plot written to {plot}")
+    if histories is not None:
+        print(f"histories written to {histories} ({summary.steps + 1} rows)")
     return 0

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from railbridge.assembly.wheels import WheelTable
 from railbridge.model.scenario import Scenario
 from railbridge.model.vehicle import VEHICLE_DOFS
+from railbridge.results.describe import histories_format
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -87,7 +88,22 @@ class Response:
         return summarize(self)
 
     def to_dataframe(self) -> pd.DataFrame:
-        """All histories in one wide table, one row per instant (SI units in column names)."""
+        """Every history in one wide table, one row per instant (``steps + 1`` rows), SI units.
+
+        Column names end in their unit (``_m``, ``_m_s``, ``_m_s2``, ``_rad``, ``_rad_s``,
+        ``_rad_s2``, ``_n``):
+
+        * ``time_s``;
+        * ``chord{c}_node{k}_displacement_m``, ``..._velocity_m_s``, ``..._acceleration_m_s2``
+          and ``..._static_displacement_m`` for chord ``c`` (1, 2) and interior node ``k``
+          (1 to ``n_s - 1``, at ``k ℓ / n_s`` from the entry support), downward positive;
+        * ``vehicle{v}_{dof}_{unit}``, ``vehicle{v}_{dof}_velocity_{unit}_s`` and
+          ``vehicle{v}_{dof}_acceleration_{unit}_s2`` for the body's bounce (m), pitch (rad)
+          and roll (rad) of vehicle ``v`` (1 = front);
+        * ``vehicle{v}_axle{a}_rail{r}_load_n``: every wheel-rail load (Eq. 4.12);
+        * ``midspan_rail{r}_wheel_load_n``: :attr:`midspan_wheel_load` (NaN when no wheel was
+          next to midspan at that instant).
+        """
         import pandas as pd
 
         columns: dict[str, Any] = {"time_s": self.time}
@@ -104,7 +120,12 @@ class Response:
         for vehicle in range(self.vehicle_displacement.shape[1]):
             for dof, name in enumerate(VEHICLE_DOFS):
                 label = f"vehicle{vehicle + 1}_{name}"
-                columns[f"{label}_{units[name]}"] = self.vehicle_displacement[:, vehicle, dof]
+                unit = units[name]
+                columns[f"{label}_{unit}"] = self.vehicle_displacement[:, vehicle, dof]
+                columns[f"{label}_velocity_{unit}_s"] = self.vehicle_velocity[:, vehicle, dof]
+                columns[f"{label}_acceleration_{unit}_s2"] = self.vehicle_acceleration[
+                    :, vehicle, dof
+                ]
         for wheel in range(self.wheels.count):
             label = (
                 f"vehicle{self.wheels.vehicle[wheel] + 1}_axle{self.wheels.axle[wheel] + 1}"
@@ -114,6 +135,30 @@ class Response:
         for rail in (1, 2):
             columns[f"midspan_rail{rail}_wheel_load_n"] = self.midspan_wheel_load[:, rail - 1]
         return pd.DataFrame(columns)
+
+    def write_histories(self, path: str | Path, metadata: dict[str, Any] | None = None) -> Path:
+        """Write :meth:`to_dataframe` to ``path``: ``.csv``, or ``.parquet`` (needs pyarrow).
+
+        A Parquet file also carries ``metadata`` (e.g. the scenario, see
+        :func:`railbridge.results.describe.scenario_record`) as JSON under the schema key
+        ``railbridge``. Check the path first with :func:`railbridge.results.describe.
+        histories_format`.
+        """
+        import json
+
+        target = Path(path)
+        frame = self.to_dataframe()
+        if histories_format(str(path)) == "csv":
+            frame.to_csv(target, index=False)
+            return target
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        table = pa.Table.from_pandas(frame, preserve_index=False)
+        extra = {b"railbridge": json.dumps(metadata or {}).encode("utf-8")}
+        table = table.replace_schema_metadata({**(table.schema.metadata or {}), **extra})
+        pq.write_table(table, target)
+        return target
 
     def save(self, path: str | Path) -> None:
         """Write the histories to a compressed ``.npz`` file (see :meth:`load_arrays`)."""
