@@ -10,7 +10,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from railbridge.reproduce.chapter4 import Row, reproduce
+from railbridge.cli.paths import output_directory
+from railbridge.errors import InputError
+from railbridge.reproduce.chapter4 import Row, reproduce, thesis_cases
 
 
 def register(commands: Any) -> None:
@@ -89,19 +91,37 @@ def _progress(done: int, total: int) -> None:
     )
 
 
+def table_names() -> list[str]:
+    """The thesis tables ``--tables`` accepts, in the thesis's order."""
+    return list(dict.fromkeys(case.table for case in thesis_cases()))
+
+
+def _checked_tables(tables: list[str] | None) -> list[str] | None:
+    """``tables`` if every one is a reproducible table; refused in one line otherwise."""
+    if tables is None:
+        return None
+    known = table_names()
+    unknown = [table for table in tables if table not in known]
+    if unknown:
+        shown = unknown[0] if len(unknown) == 1 else unknown
+        raise InputError("--tables", shown, f"table names from {', '.join(known)}")
+    return tables
+
+
 def handle(arguments: argparse.Namespace) -> int:
-    """Rerun and report."""
+    """Check the options, rerun and report."""
+    tables = _checked_tables(arguments.tables)
+    folder = output_directory("--out", arguments.out) if arguments.out else None
     rows = reproduce(
-        tables=arguments.tables,
+        tables=tables,
         workers=max(1, arguments.workers),
         progress=None if arguments.json else _progress,
     )
-    if arguments.out:
-        written = write_outputs(rows, Path(arguments.out))
+    written = write_outputs(rows, folder) if folder is not None else []
     if arguments.json:
         print(json.dumps({"rows": [row.as_dict() for row in rows]}, indent=1))
     else:
         print(format_rows(rows))
-        if arguments.out:
-            print(f"\nwrote {len(written)} files to {arguments.out}")
+        if folder is not None:
+            print(f"\nwrote {len(written)} files to {folder}")
     return 0

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 from typing import Any
 
+from railbridge.cli.paths import figure_file
 from railbridge.verification.cases import run_all
 
 
@@ -23,7 +23,8 @@ def register(commands: Any) -> None:
 
 
 def handle(arguments: argparse.Namespace) -> int:
-    """Run every case; exit 1 if any fails."""
+    """Check ``--plot``, run every case; exit 1 if any fails."""
+    plot = figure_file("--plot", arguments.plot) if arguments.plot else None
     results = run_all(quick=arguments.quick)
     if arguments.json:
         print(
@@ -58,8 +59,10 @@ def handle(arguments: argparse.Namespace) -> int:
             f"\n{sum(r.passed for r in results)} passed, "
             f"{sum(not r.passed for r in results)} failed"
         )
-    if arguments.plot:
+    if plot is not None:
         from railbridge.plotting.convergence import plot_mesh_convergence
 
-        plot_mesh_convergence(Path(arguments.plot))
+        plot_mesh_convergence(plot)
+        if not arguments.json:
+            print(f"plot written to {plot}")
     return 0 if all(r.passed for r in results) else 1
