@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import shlex
 from pathlib import Path
 
 import pytest
 
 from railbridge.cli.main import main
+from railbridge.results.describe import railbridge_version
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -52,6 +54,28 @@ def test_run_json_has_the_summary_keys(capsys: pytest.CaptureFixture[str]) -> No
     # Eq. 4.10 for the card values (10 lumped segments): f1 = 28.72 Hz for one chord.
     assert data["fundamental_frequency_hz"] == pytest.approx(28.72, abs=0.01)
     assert 1.0 < data["dynamic_displacement_factor"][0] < 1.3
+    # The scenario echoed as run. The mile is 1609.344 m exactly, so 50 mph is 22.352 m/s
+    # exactly, and pint's conversion of "50 mph" gives that double (a measured fact; 1e-15
+    # allows one rounding of the mph value computed back from it).
+    scenario = data["scenario"]
+    assert scenario["speed_m_s"] == 22.352
+    assert scenario["speed_mph"] == pytest.approx(50.0, rel=1e-15)
+    assert scenario["bridge"]["name"] == "uppal1990-open-deck-s2"
+    assert scenario["bridge"]["description"].startswith("Open-deck timber trestle span S2")
+    assert scenario["bridge"]["single_beam"] is False
+    assert scenario["train"]["name"] == "uppal1990-test-train-2"
+    assert (scenario["train"]["vehicles"], scenario["train"]["axles"]) == (4, 16)
+    # The defaults of the scenario format (docs/scenario-format.md): 1 ms, Newmark's average
+    # acceleration (beta 1/4, gamma 1/2), standard gravity, the preset's ten segments.
+    assert scenario["time_step_s"] == 0.001
+    assert scenario["segments"] == 10
+    assert scenario["integrator"] == {"method": "newmark", "beta": 0.25, "gamma": 0.5}
+    assert scenario["fidelity"] == "physical"
+    assert scenario["gravity_m_s2"] == 9.80665
+    assert scenario["solver"] == "fast"
+    assert scenario["steps"] == data["steps"]
+    assert data["railbridge_version"] == railbridge_version()
+    assert data["written"] == []
 
 
 def test_run_legacy_options(capsys: pytest.CaptureFixture[str]) -> None:
@@ -207,3 +231,228 @@ def test_field_static_single_wheel_closed_form(capsys: pytest.CaptureFixture[str
     assert main(["field", "static", "--spans", "12 ft", "--joints", "1"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "joints" in err
+
+
+SINGLE_BEAM = ROOT / "examples" / "moving-force-single-beam.toml"
+
+
+def test_single_beam_reports_one_beam_and_the_whole_force(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # The example's 100 kN force is prescribed (no vehicle dynamics), so the largest load next
+    # to midspan is 100 kN and DLF = 1; 1e-12 covers the force carried as two wheel weights
+    # F/(2g) times g. Both rails lie on the one beam: one value per quantity, no chord of
+    # zeros, and a DDF that is a number.
+    assert main(["run", str(SINGLE_BEAM), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["single_beam"] is True
+    assert data["scenario"]["bridge"]["single_beam"] is True
+    assert data["midspan_wheel_load_max_n"] == [pytest.approx(100e3, rel=1e-12)]
+    assert data["static_wheel_load_max_n"] == [pytest.approx(100e3, rel=1e-12)]
+    assert data["dynamic_load_factor"] == [pytest.approx(1.0, rel=1e-12)]
+    # Fryba's series at speed parameter 0.5: dynamic amplification 1.7054 (the example's
+    # comment, docs/verification.md); 0.2 % covers the 80-segment, 1.1 ms discretisation
+    # (measured 0.04 % off).
+    assert data["dynamic_displacement_factor"] == [pytest.approx(1.7054, rel=2e-3)]
+    for key in ("midspan_displacement_max_m", "midspan_acceleration_max_m_s2"):
+        assert len(data[key]) == 1
+    assert main(["run", str(SINGLE_BEAM), "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "chord 2" not in text and "nan" not in text
+    assert "max axle load                100.00 kN" in text
+
+
+def test_a_wheel_crossing_the_midspan_window_between_steps_is_still_recorded(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # With 14.422 ms steps the force (x = V k dt) is never within one segment (0.3125 m) of
+    # midspan at a step, the nearest sample being 0.364 m away: the rule "on a segment next to
+    # midspan" alone recorded nothing and printed nan, as a 2000-segment mesh did. The window
+    # is at least V dt / 2 = 0.404 m, so the 100 kN force is recorded (exact, as above).
+    import numpy as np
+
+    from railbridge.io.scenario_file import read_scenario_file, scenario_from_document
+    from railbridge.post.midspan import midspan_segment_mask
+
+    document = read_scenario_file(str(SINGLE_BEAM))
+    document["run"]["time_step"] = "14.422 ms"
+    scenario = scenario_from_document(document)
+    x = scenario.speed * scenario.time_step * np.arange(scenario.step_count + 1)
+    assert not midspan_segment_mask(scenario.span, x).any()
+    assert main(["run", str(SINGLE_BEAM), "--time-step", "14.422 ms", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["midspan_wheel_load_max_n"] == [pytest.approx(100e3, rel=1e-12)]
+    assert data["notes"] == []
+
+
+def test_histories_files_have_every_history_with_units(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    import pandas as pd
+
+    csv = tmp_path / "histories.csv"
+    arguments = ["run", "--speed", "50 mph", "--vehicles", "1", "--histories", str(csv)]
+    assert main([*arguments, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["written"] == [str(csv)]
+    frame = pd.read_csv(csv)
+    # One row per instant (steps + 1). Columns: time; 9 interior nodes x 2 chords x 4
+    # quantities; 1 vehicle x 3 body freedoms x 3 quantities; 4 axles x 2 wheels; 2 midspan.
+    assert len(frame) == data["steps"] + 1
+    assert frame.shape[1] == 1 + 9 * 2 * 4 + 3 * 3 + 8 + 2
+    for column in (
+        "time_s",
+        "chord1_node5_displacement_m",
+        "chord2_node9_acceleration_m_s2",
+        "chord1_node5_static_displacement_m",
+        "vehicle1_bounce_m",
+        "vehicle1_pitch_velocity_rad_s",
+        "vehicle1_roll_acceleration_rad_s2",
+        "vehicle1_axle4_rail2_load_n",
+        "midspan_rail1_wheel_load_n",
+    ):
+        assert column in frame.columns
+    # Node 5 of 10 segments is midspan: its largest displacement is the summary's, written
+    # and read back as decimal text (1e-12: pandas writes 17 significant digits).
+    peak = frame["chord1_node5_displacement_m"].max()
+    assert peak == pytest.approx(data["midspan_displacement_max_m"][0], rel=1e-12)
+    assert frame["time_s"].iloc[-1] == pytest.approx(data["steps"] * 0.001, rel=1e-12)
+
+    parquet = tmp_path / "histories.parquet"
+    assert main(["run", "--speed", "50 mph", "--vehicles", "1", "--histories", str(parquet)]) == 0
+    captured = capsys.readouterr()
+    assert f"histories written to {parquet} ({data['steps'] + 1} rows)" in captured.out
+    # Not a terminal: progress comes as whole lines, never a carriage return.
+    assert "\r" not in captured.err and "running: 100 %" in captured.err
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(parquet)
+    assert table.num_rows == data["steps"] + 1 and table.column_names == list(frame.columns)
+    stored = json.loads(table.schema.metadata[b"railbridge"])
+    assert stored["speed_m_s"] == 22.352 and stored["train"]["vehicles"] == 1
+
+
+def test_parquet_without_pyarrow_is_one_line(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    import railbridge.results.describe as describe
+
+    monkeypatch.setattr(describe, "find_spec", lambda name: None)
+    path = tmp_path / "h.parquet"
+    assert main(["run", "--speed", "50 mph", "--histories", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "pip install pyarrow" in err and "--histories" in err
+
+
+def test_progress_off_a_terminal_is_a_line_every_tenth(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from railbridge.cli.run_command import _Progress
+
+    # The reference loop reports every 2 % of the steps (steps // 50) and then 1.0.
+    progress = _Progress(terminal=False)
+    for step in range(1, 51):
+        progress(step / 50)
+    progress(1.0)
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == [f"running: {percent:3d} %" for percent in range(10, 101, 10)]
+
+
+def test_history_plot_shows_both_chords(tmp_path: Path) -> None:
+    from railbridge.io.scenario_file import scenario_from_document
+    from railbridge.plotting.histories import plot_midspan
+    from railbridge.solve.simulate import simulate
+
+    document = {
+        "bridge": {"preset": "uppal1990-open-deck-s2"},
+        "train": {"preset": "uppal1990-test-train-2", "vehicles": 1},
+        "run": {"speed": "50 mph"},
+    }
+    figure = plot_midspan(simulate(scenario_from_document(document)))
+    top, bottom = figure.axes
+    for axes in (top, bottom):
+        chords = [line for line in axes.get_lines() if line.get_label().startswith("chord")]
+        assert len(chords) == 2
+        # Chord 1 solid below chord 2 dashed: chord 1 shows between the dashes.
+        assert chords[0].get_linestyle() == "-" and chords[1].get_linestyle() != "-"
+        assert chords[0].get_zorder() < chords[1].get_zorder()
+        assert axes.get_legend() is not None
+
+
+def test_run_plot_reports_the_file_written(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    plot = tmp_path / "beam.png"
+    assert main(["run", str(SINGLE_BEAM), "--quiet", "--plot", str(plot)]) == 0
+    assert f"plot written to {plot}" in capsys.readouterr().out
+    assert plot.stat().st_size > 1000
+
+
+BAD_OPTIONS = [
+    line.split("|", 1)
+    for line in (ROOT / "tests" / "data" / "bad_options" / "outputs.txt").read_text().splitlines()
+    if line.strip() and not line.startswith("#")
+]
+
+
+@pytest.mark.parametrize(("option", "command"), BAD_OPTIONS, ids=[c for _, c in BAD_OPTIONS])
+def test_bad_output_options_are_one_line_before_any_run(
+    capsys: pytest.CaptureFixture[str],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    option: str,
+    command: str,
+) -> None:
+    existing = tmp_path / "table.csv"
+    existing.write_text("not a folder")
+    folder = tmp_path / "histories.csv"
+    folder.mkdir()
+    places = {"file": existing, "missing": tmp_path / "missing", "folder": folder}
+    monkeypatch.chdir(tmp_path)
+    arguments = shlex.split(command.format(**places))
+    assert main(arguments) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0, err
+    assert err.startswith(f"railbridge: error: {option.strip()}: ")
+    assert "Traceback" not in err
+
+
+def test_reproduce_unknown_table_names_the_allowed_ones(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["reproduce", "--tables", "4.9"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "'4.9'" in err and "4.3, 4.3A, 4.4, 4.5, 4.6, 4.7, 4.8" in err
+
+
+def test_presets_show_prints_values_units_and_source(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["presets", "show", "uppal1990-test-train-2"]) == 0
+    out = capsys.readouterr().out
+    assert "source       Uppal (1990), Table 4.2, Table 3.1 and DYTMOPN data cards 2-3" in out
+    assert "Locomotive CN 5608" in out
+    # The card value of the locomotive's sprung mass per wheel, and its SI value:
+    # 70.72 lbf s^2/in = 70.72 x 4.4482216 N / 0.0254 m = 12385.0 kg.
+    assert "sprung_mass_per_wheel    70.72 lbf*s^2/in" in out
+    assert "= 12385 kg" in out
+    # Train 2's locomotive: 8 wheels x (70.72 + 11.05) lbf s^2/in x 386.4 in/s^2 = 252,767 lb,
+    # its scale weight of 252,760 lb (Table 3.1) to the two decimals of the card masses.
+    assert "Locomotive CN 5608 (1124.4 kN, 252.77 kips)" in out
+    assert main(["presets", "show", "uppal1990-test-train-2-table-4.2"]) == 0
+    out = capsys.readouterr().out
+    assert "variant of   uppal1990-test-train-2" in out
+    assert "(base preset: 70.72 lbf*s^2/in)" in out
+    assert main(["presets", "show", "uppal1990-open-deck-s2", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    assert document["values"]["length"] == "138.00 in"
+    assert document["values_si"]["length"] == pytest.approx(138 * 0.0254, rel=1e-15)
+
+
+def test_presets_listing_tells_the_two_trains_apart(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["presets", "--json"]) == 0
+    listing = {entry["name"]: entry for entry in json.loads(capsys.readouterr().out)}
+    one = listing["uppal1990-test-train-1"]["summary"]
+    two = listing["uppal1990-test-train-2"]["summary"]
+    assert one["vehicles"] == two["vehicles"] == 4
+    assert one["weight_n"] != two["weight_n"]
