@@ -46,8 +46,10 @@ class Response:
         positions: the influence-line response to the rolling loads (Section 4.5.3 j).
     midspan_wheel_load:
         ``(steps + 1, 2)``: per rail, the largest load of a wheel on a segment next to midspan
-        (NaN when there is none). In the ``dytmopn-1990`` mode this holds the original
-        program's CONFOR values instead (see the errata).
+        (NaN when there is none), as the solver recorded it. In the ``dytmopn-1990`` mode this
+        holds the original program's CONFOR values instead (see the errata). The summary's
+        wheel load (:func:`railbridge.post.summary.midspan_wheel_loads`) widens the window
+        to half a step's travel on fine meshes and takes whole axles on a single beam.
     fundamental_frequency:
         ``f₁`` of one chord (Hz), from Eq. 4.10.
     wheels:
