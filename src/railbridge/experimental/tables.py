@@ -269,7 +269,7 @@ def not_regenerated() -> dict[str, str]:
 
 
 #: The modulus of elasticity behind Table 3.12's mm column (its printed value was lost in the
-#: OCR; every mm value but two OCR-damaged ones is |deflection| / (E I) with this E).
+#: OCR; every mm value but two OCR-damaged ones is ``|deflection| / (E I)`` with this E).
 TABLE_3_12_MODULUS_PSI = 1.75e6
 TABLE_3_12_INERTIA_IN4 = {"without jack stringers": 10095.04, "with jack stringers": 12616.30}
 
