@@ -2,51 +2,134 @@
 
 A sweep is a base scenario document (the TOML of :mod:`railbridge.io.scenario_file`) and a
 grid of values for some of ``speed``, ``damping``, ``vehicles``, ``initial_bounce``,
-``integrator`` and ``fidelity``; every combination is one case. Each finished case is
-appended at once, as one JSON line, to ``cases.jsonl`` in the output folder; a sweep that is
-stopped and run again reads that journal first and computes only the cases it lacks. The
-table (``sweep.csv``, and ``sweep.parquet`` when pyarrow is installed) is written from the
-journal at the end, one row per case with the grid's values and the JSON summary's
-quantities.
+``integrator`` and ``fidelity``; every combination is one case. Every case's
+:class:`~railbridge.model.scenario.Scenario` is built before anything runs, so that a bad
+value is one line at once, and each case is known by its scenario's fingerprint
+(:func:`railbridge.studies.fingerprint.scenario_fingerprint`).
+
+Each finished case (or failed one, with its error) is appended at once, as one JSON line, to
+the journal ``cases.jsonl`` in the output folder. The journal's first line records the
+fingerprint of the base scenario (the scenario with the grid's fields set to fixed
+placeholders) and railbridge's version; a sweep of another base is refused rather than mixed
+in. A sweep that is stopped and run again reads the journal first and computes only the cases
+whose fingerprint it lacks, so a row is only ever reported for the very scenario that computed
+it. The table (``sweep.csv`` and ``sweep.parquet``) is written from the journal at the end,
+one row per case; ``failures.csv`` lists the failed cases. See ``docs/sweep.md``.
 """
 
 from __future__ import annotations
 
 import copy
-import hashlib
 import itertools
-import json
-import os
-from collections.abc import Callable, Iterator, Mapping, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from dataclasses import dataclass
+from collections import Counter
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from railbridge.errors import InputError, RailbridgeError
-from railbridge.io.scenario_file import scenario_from_document
-from railbridge.io.units import to_si
+from railbridge.io.scenario_file import SECTIONS, scenario_from_document
+from railbridge.model.scenario import Scenario
+from railbridge.studies.cluster import dask_security, run_on_dask
+from railbridge.studies.fingerprint import scenario_fingerprint
+from railbridge.studies.journal import JOURNAL, Journal, JournalHeader, Note
+from railbridge.studies.pool import SweepStopped, run_in_pool, stop_on_signals
+
+__all__ = [
+    "JOURNAL",
+    "SweepStopped",
+    "dask_security",
+    "plan_sweep",
+    "run_sweep",
+    "split_sweep_document",
+    "stop_on_signals",
+]
 
 #: Grid parameters and where each goes in the scenario document.
-PARAMETERS = ("speed", "damping", "vehicles", "initial_bounce", "integrator", "fidelity")
-JOURNAL = "cases.jsonl"
+AXIS_PATHS: dict[str, tuple[str, str]] = {
+    "speed": ("run", "speed"),
+    "damping": ("bridge", "damping_ratio"),
+    "vehicles": ("train", "vehicles"),
+    "initial_bounce": ("run", "initial_bounce"),
+    "integrator": ("run", "integrator"),
+    "fidelity": ("run", "fidelity"),
+}
+PARAMETERS = tuple(AXIS_PATHS)
+#: The value a swept field takes in the base scenario (whose fingerprint the journal records);
+#: ``None`` removes the field (the preset's or the default value applies).
+PLACEHOLDERS: dict[str, Any] = {
+    "speed": "1 m/s",
+    "damping": 0.0,
+    "vehicles": None,
+    "initial_bounce": None,
+    "integrator": "newmark",
+    "fidelity": "physical",
+}
+#: The tables a sweep file may have: a scenario file's and ``[grid]``.
+SWEEP_SECTIONS = (*sorted(SECTIONS), "grid")
+FAILURES = "failures.csv"
+#: Columns that say which case a row is (the grid's values come after them).
+IDENTITY = ("case", "bridge", "train")
+
+Progress = Callable[[int, int], None]
 
 
 @dataclass(frozen=True)
 class Case:
-    """One combination of grid values."""
+    """One combination of grid values, e.g. ``(("speed", "50 mph"), ("damping", 0.02))``."""
 
     values: tuple[tuple[str, Any], ...]
-
-    @property
-    def key(self) -> str:
-        """A stable identity of the case (for resuming)."""
-        text = json.dumps(self.values, sort_keys=True)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def as_dict(self) -> dict[str, Any]:
         """The grid values by name."""
         return dict(self.values)
+
+    def describe(self) -> str:
+        """``speed 50 mph, damping 0.02``: for messages."""
+        return ", ".join(f"{name} {value}" for name, value in self.values) or "the base scenario"
+
+
+@dataclass(frozen=True)
+class PlannedCase:
+    """A case with its scenario, built and checked, and that scenario's fingerprint."""
+
+    case: Case
+    scenario: Scenario
+    key: str
+
+    def identity(self) -> dict[str, Any]:
+        """The columns that say which case a row is: fingerprint, bridge, train, grid values
+        and the speed in m/s."""
+        return {
+            "case": self.key,
+            "bridge": self.scenario.span.name,
+            "train": self.scenario.train.name,
+            **self.case.as_dict(),
+            "speed_m_s": self.scenario.speed,
+        }
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Every case of a sweep, and the base scenario's fingerprint that names the sweep."""
+
+    base_key: str
+    bridge: str
+    train: str
+    axes: tuple[str, ...]
+    cases: tuple[PlannedCase, ...]
+
+
+@dataclass
+class SweepResult:
+    """What :func:`run_sweep` did: every row in grid order, and the files it wrote."""
+
+    rows: list[dict[str, Any]]
+    tables: list[Path]
+    failures: Path | None
+    computed: int = 0
+    reused: int = 0
+    failed: list[dict[str, Any]] = field(default_factory=list)
 
 
 def expand_range(field: str, text: str) -> list[str]:
@@ -67,15 +150,35 @@ def expand_range(field: str, text: str) -> list[str]:
     return [f"{start + index * step:g} {unit}".strip() for index in range(count)]
 
 
+def split_sweep_document(document: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """A sweep file's document as ``(base scenario document, grid)``.
+
+    A top-level key that is neither a scenario section nor ``grid`` is refused in one line
+    naming it and the allowed tables; the scenario sections are checked, at any depth, when the
+    cases' scenarios are built (:func:`plan_sweep`), and ``[grid]`` by :func:`grid_cases`.
+    """
+    base = dict(document)
+    for key in base:
+        if key not in SWEEP_SECTIONS:
+            raise InputError(key, base[key], f"one of the tables {', '.join(SWEEP_SECTIONS)}")
+    grid = base.pop("grid", {})
+    if not isinstance(grid, dict):
+        raise InputError("grid", grid, "a table of axes, e.g. [grid] speed = ['1:100:1 mph']")
+    return base, dict(grid)
+
+
 def grid_cases(grid: Mapping[str, Any]) -> list[Case]:
-    """Every combination of the grid's values, in a stable order."""
+    """Every combination of the grid's values, in a stable order (the last axis fastest)."""
     axes: list[tuple[str, list[Any]]] = []
     for name, values in grid.items():
         if name not in PARAMETERS:
             raise InputError(f"grid.{name}", values, f"one of {', '.join(PARAMETERS)}")
         items = values if isinstance(values, list) else [values]
         expanded: list[Any] = []
-        for item in items:
+        for index, item in enumerate(items):
+            if isinstance(item, dict | list):
+                where = f"grid.{name}" if values is item else f"grid.{name}[{index}]"
+                raise InputError(where, item, "a value or a list of values, e.g. ['30 mph']")
             if isinstance(item, str) and ":" in item and name in ("speed", "initial_bounce"):
                 expanded.extend(expand_range(f"grid.{name}", item))
             else:
@@ -93,36 +196,89 @@ def grid_cases(grid: Mapping[str, Any]) -> list[Case]:
 def case_document(base: Mapping[str, Any], case: Case) -> dict[str, Any]:
     """The scenario document of one case: the base with the grid values set."""
     document = copy.deepcopy(dict(base))
-    bridge = document.setdefault("bridge", {})
-    train = document.setdefault("train", {})
-    run = document.setdefault("run", {})
     for name, value in case.values:
-        if name == "speed":
-            run["speed"] = value
-        elif name == "damping":
-            bridge["damping_ratio"] = value
-        elif name == "vehicles":
-            train["vehicles"] = value
-        elif name == "initial_bounce":
-            run["initial_bounce"] = value
-        elif name == "integrator":
-            run["integrator"] = value
-        elif name == "fidelity":
-            run["fidelity"] = value
+        section, key = AXIS_PATHS[name]
+        table = document.setdefault(section, {})
+        if not isinstance(table, dict):
+            raise InputError(section, table, "a table")
+        table[key] = value
     return document
 
 
-def run_case(base: Mapping[str, Any], case: Case) -> dict[str, Any]:
-    """Run one case and return its table row (errors become a row with ``error`` set)."""
+def _base_document(base: Mapping[str, Any], axes: Sequence[str]) -> dict[str, Any]:
+    """The base document with each swept field set to its placeholder (or removed)."""
+    document = copy.deepcopy(dict(base))
+    for name in axes:
+        section, key = AXIS_PATHS[name]
+        table = document.setdefault(section, {})
+        if not isinstance(table, dict):
+            raise InputError(section, table, "a table")
+        if PLACEHOLDERS[name] is None:
+            table.pop(key, None)
+        else:
+            table[key] = PLACEHOLDERS[name]
+    return document
+
+
+def _grid_error(error: InputError, case: Case) -> InputError:
+    """``error`` about a swept field, renamed after its grid axis (``grid.speed``)."""
+    for name, value in case.values:
+        section, key = AXIS_PATHS[name]
+        paths = {f"{section}.{key}"} | ({"run.method"} if name == "integrator" else set())
+        if error.field in paths:
+            return InputError(f"grid.{name}", value, error.allowed)
+    return error
+
+
+def plan_sweep(base: Mapping[str, Any], grid: Mapping[str, Any]) -> Plan:
+    """Build and check every case's scenario and fingerprint; nothing is run.
+
+    Raises :class:`InputError` (one line, naming the grid axis when a grid value is at fault)
+    for any case that cannot be built, so that a sweep never starts with a case it cannot run.
+    """
+    cases = grid_cases(grid)
+    axes = tuple(name for name, _ in cases[0].values) if cases else ()
+    if "speed" not in axes:
+        run = base.get("run", {})
+        if not isinstance(run, dict) or "speed" not in run:
+            raise InputError("grid.speed", "(missing)", "speeds to sweep, e.g. '1:100:1 mph'")
+    base_scenario = scenario_from_document(_base_document(base, axes))
+    planned: list[PlannedCase] = []
+    for case in cases:
+        try:
+            scenario = scenario_from_document(case_document(base, case))
+        except InputError as error:
+            raise _grid_error(error, case) from None
+        planned.append(PlannedCase(case, scenario, scenario_fingerprint(scenario)))
+    return Plan(
+        base_key=scenario_fingerprint(base_scenario),
+        bridge=base_scenario.span.name,
+        train=base_scenario.train.name,
+        axes=axes,
+        cases=tuple(planned),
+    )
+
+
+def one_line(error: BaseException) -> str:
+    """An exception as one line: its type (unless it is one of railbridge's own) and message."""
+    text = " ".join(str(error).split())
+    if not isinstance(error, RailbridgeError):
+        text = f"{type(error).__name__}: {text}" if text else type(error).__name__
+    return text[:500]
+
+
+def run_case(planned: PlannedCase) -> dict[str, Any]:
+    """Run one case and return its row; any exception becomes a row with ``error`` set.
+
+    Pairs of the summary become two columns ``NAME_1`` and ``NAME_2`` (rail or chord 1 and 2).
+    """
     from railbridge.solve.simulate import simulate
 
-    row: dict[str, Any] = {"case": case.key, **case.as_dict()}
-    if "speed" in row:
-        row["speed_m_s"] = to_si("grid.speed", row["speed"], "speed")
+    row: dict[str, Any] = planned.identity()
     try:
-        summary = simulate(scenario_from_document(case_document(base, case))).summary()
-    except RailbridgeError as error:
-        row["error"] = str(error)
+        summary = simulate(planned.scenario).summary()
+    except Exception as error:  # one failed case must not stop the sweep
+        row["error"] = one_line(error)
         return row
     for key, value in summary.to_dict().items():
         if isinstance(value, list) and len(value) == 2 and key not in ("warnings", "lift_off"):
@@ -135,67 +291,14 @@ def run_case(base: Mapping[str, Any], case: Case) -> dict[str, Any]:
     return row
 
 
-def read_journal(folder: Path) -> dict[str, dict[str, Any]]:
-    """The rows already in the journal, by case key (a torn last line is ignored)."""
-    path = folder / JOURNAL
-    rows: dict[str, dict[str, Any]] = {}
-    if not path.exists():
-        return rows
-    for line in path.read_text(encoding="utf-8").splitlines():
-        try:
-            row = json.loads(line)
-        except json.JSONDecodeError:
-            continue
-        if isinstance(row, dict) and "case" in row:
-            rows[row["case"]] = row
-    return rows
-
-
-def _append(folder: Path, row: Mapping[str, Any]) -> None:
-    with (folder / JOURNAL).open("a", encoding="utf-8") as stream:
-        stream.write(json.dumps(row) + "\n")
-        stream.flush()
-        os.fsync(stream.fileno())
-
-
-def _local(
-    base: Mapping[str, Any], cases: Sequence[Case], workers: int
-) -> Iterator[dict[str, Any]]:
-    if workers <= 1:
-        for case in cases:
-            yield run_case(base, case)
-        return
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        pending: set[Future[dict[str, Any]]] = set()
-        queue = iter(cases)
-        for case in itertools.islice(queue, 2 * workers):
-            pending.add(pool.submit(run_case, base, case))
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-            for future in done:
-                yield future.result()
-                following = next(queue, None)
-                if following is not None:
-                    pending.add(pool.submit(run_case, base, following))
-
-
-def _dask(base: Mapping[str, Any], cases: Sequence[Case], address: str) -> Iterator[dict[str, Any]]:
-    try:
-        from distributed import Client, as_completed
-    except ImportError as error:
-        raise InputError(
-            "--scheduler", address, "dask.distributed installed (pip install 'railbridge[sweep]')"
-        ) from error
-    try:
-        client = Client(address, timeout=10)  # type: ignore[no-untyped-call]
-    except OSError as error:
-        raise InputError("--scheduler", address, f"a reachable Dask scheduler ({error})") from None
-    try:
-        futures = [client.submit(run_case, base, case, pure=False) for case in cases]
-        for future in as_completed(futures):  # type: ignore[no-untyped-call]
-            yield future.result()
-    finally:
-        client.close()  # type: ignore[no-untyped-call]
+def _table_row(planned: PlannedCase, row: Mapping[str, Any]) -> dict[str, Any]:
+    """A journal row under this sweep's identity columns (the grid values as spelt now)."""
+    results = {
+        key: value
+        for key, value in row.items()
+        if key not in IDENTITY and key not in PARAMETERS and key != "speed_m_s"
+    }
+    return {**planned.identity(), **results}
 
 
 def run_sweep(
@@ -204,34 +307,94 @@ def run_sweep(
     folder: Path,
     workers: int = 1,
     scheduler: str | None = None,
-    progress: Callable[[int, int], None] | None = None,
-) -> list[dict[str, Any]]:
-    """Run every case of ``grid`` not yet in ``folder``'s journal; return all rows."""
+    security: Any = None,
+    progress: Progress | None = None,
+    note: Note | None = None,
+    retry_failed: bool = False,
+    plan: Plan | None = None,
+) -> SweepResult:
+    """Run every case of ``grid`` whose scenario is not yet in ``folder``'s journal.
+
+    Failed cases of an earlier run are reported, not run again, unless ``retry_failed``
+    (the model is deterministic: the same scenario fails the same way). Returns every row, in
+    grid order, and writes the tables. Raises :class:`InputError` before running anything for
+    a case that cannot be built or a journal of another scenario, and :class:`SweepStopped`
+    (from a signal handler the caller installs) with the journal kept.
+    """
+    say: Note = note if note is not None else (lambda text: None)
+    plan = plan if plan is not None else plan_sweep(base, grid)
     folder.mkdir(parents=True, exist_ok=True)
-    cases = grid_cases(grid)
-    done = read_journal(folder)
-    missing = [case for case in cases if case.key not in done]
-    total = len(cases)
-    finished = total - len(missing)
-    if progress is not None:
-        progress(finished, total)
-    runner = _dask(base, missing, scheduler) if scheduler else _local(base, missing, workers)
-    for row in runner:
-        _append(folder, row)
-        done[row["case"]] = row
-        finished += 1
+    journal = Journal(folder, JournalHeader(plan.base_key, plan.bridge, plan.train), say)
+    try:
+        done = journal.rows
+        missing: dict[str, PlannedCase] = {}
+        for planned in plan.cases:
+            row = done.get(planned.key)
+            if row is None or (retry_failed and row.get("error")):
+                missing.setdefault(planned.key, planned)
+        total = len(plan.cases)
+        finished = total - sum(1 for planned in plan.cases if planned.key in missing)
+        if finished:
+            failed_before = sum(
+                1
+                for planned in plan.cases
+                if planned.key not in missing and done[planned.key].get("error")
+            )
+            hint = f" ({failed_before} of them failed: --retry-failed runs those again)"
+            say(
+                f"{finished} of {total} cases are already in {journal.path}; not run again"
+                + (hint if failed_before else "")
+            )
         if progress is not None:
             progress(finished, total)
-    rows = [done[case.key] for case in cases]
-    write_table(rows, folder)
-    return rows
+        todo = list(missing.values())
+        copies = Counter(planned.key for planned in plan.cases)
+        runner = (
+            run_on_dask(run_case, todo, scheduler, security)
+            if scheduler
+            else run_in_pool(run_case, todo, workers)
+        )
+        try:
+            for row in runner:
+                journal.append(row)
+                finished += copies[row["case"]]
+                if progress is not None:
+                    progress(finished, total)
+        finally:
+            runner.close()
+        rows = [_table_row(planned, done[planned.key]) for planned in plan.cases]
+    finally:
+        journal.close()
+    failed = [row for row in rows if row.get("error")]
+    tables = write_table(rows, folder)
+    failures = folder / FAILURES
+    if failed:
+        write_failures(failed, plan.axes, failures)
+    else:
+        failures.unlink(missing_ok=True)
+    return SweepResult(
+        rows=rows,
+        tables=tables,
+        failures=failures if failed else None,
+        computed=len(missing),
+        reused=len(plan.cases) - len(missing),
+        failed=failed,
+    )
+
+
+def _frame(rows: list[dict[str, Any]]) -> Any:
+    """The rows as a DataFrame: identity and grid columns first, ``error`` last."""
+    import pandas as pd
+
+    columns: list[str] = []
+    for row in rows:
+        columns.extend(key for key in row if key not in columns and key != "error")
+    return pd.DataFrame(rows, columns=[*columns, "error"])
 
 
 def write_table(rows: list[dict[str, Any]], folder: Path) -> list[Path]:
     """``sweep.csv`` and, if pyarrow is installed, ``sweep.parquet``."""
-    import pandas as pd
-
-    frame = pd.DataFrame(rows)
+    frame = _frame(rows)
     written = [folder / "sweep.csv"]
     frame.to_csv(written[0], index=False)
     try:
@@ -240,3 +403,13 @@ def write_table(rows: list[dict[str, Any]], folder: Path) -> list[Path]:
     except ImportError:
         pass
     return written
+
+
+def write_failures(failed: list[dict[str, Any]], axes: Sequence[str], path: Path) -> None:
+    """``failures.csv``: the failed cases, their grid values and their one-line errors."""
+    import pandas as pd
+
+    columns = [*IDENTITY, *axes, "error"]
+    pd.DataFrame([{key: row.get(key) for key in columns} for row in failed]).to_csv(
+        path, index=False
+    )
