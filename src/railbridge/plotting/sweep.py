@@ -41,6 +41,8 @@ def factor_figure(rows: list[dict[str, Any]]) -> Any:
     line through one point would not show). ``None`` when no row has a result."""
     groups: dict[str, list[dict[str, Any]]] = defaultdict(list)
     varying = [key for key in GROUPING if len({str(row.get(key)) for row in rows}) > 1]
+    if "vehicles" in varying and "train" in varying:
+        varying.remove("train")  # "train X (first 1)" says no more than "vehicles 1"
     for row in rows:
         if row.get("error") or "speed_m_s" not in row:
             continue

@@ -84,18 +84,30 @@ class Journal:
     def _read(self, mine: JournalHeader, note: Note, option: str, folder: Path) -> dict[str, Any]:
         data = self.path.read_bytes()
         complete, newline, torn = data.rpartition(b"\n")
+        lines = complete.split(b"\n") if newline else []
+        if lines:  # the header is checked first: another sweep's journal is left as it is
+            self._check(lines[0], mine, option, folder)
         if torn:
-            kept = len(complete) + len(newline)
             note(
                 f"{self.path}: its last line was cut off (the sweep was killed while writing "
                 f"it); dropped, and that case is run again"
             )
-            os.truncate(self.path, kept)
-        lines = complete.split(b"\n") if newline else []
+            os.truncate(self.path, len(complete) + len(newline))
         if not lines:
             self._write(mine.record())
             return {}
-        header = _parse(lines[0])
+        rows: dict[str, Any] = {}
+        for number, line in enumerate(lines[1:], start=2):
+            row = _parse(line)
+            if row is None or not isinstance(row.get("case"), str) or "error" not in row:
+                note(f"{self.path}: line {number} is not a journal row; ignored")
+                continue
+            rows[row["case"]] = row
+        return rows
+
+    def _check(self, line: bytes, mine: JournalHeader, option: str, folder: Path) -> None:
+        """Refuse a journal without a header of this format or with another base scenario."""
+        header = _parse(line)
         if header is None or header.get("format") != JOURNAL_FORMAT:
             raise InputError(
                 option,
@@ -117,14 +129,6 @@ class Journal:
                 f"a folder without another scenario's sweep (it holds {theirs}; this is {this}); "
                 f"use another {option} or delete {self.path}",
             )
-        rows: dict[str, Any] = {}
-        for number, line in enumerate(lines[1:], start=2):
-            row = _parse(line)
-            if row is None or not isinstance(row.get("case"), str) or "error" not in row:
-                note(f"{self.path}: line {number} is not a journal row; ignored")
-                continue
-            rows[row["case"]] = row
-        return rows
 
     def _write(self, record: Mapping[str, Any]) -> None:
         data = (json.dumps(record, allow_nan=True) + "\n").encode("utf-8")
