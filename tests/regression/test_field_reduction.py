@@ -56,7 +56,7 @@ def test_per_wheel_dlf_and_damping_are_recovered(
     left, right = (
         next(c for c in result.channels if c["channel"] == name) for name in ("disp_L", "disp_R")
     )
-    assert right["maximum"] == pytest.approx(left["maximum"], rel=0.03)
+    assert right["maximum_m"] == pytest.approx(left["maximum_m"], rel=0.03)
 
 
 def _write(synthetic: SyntheticRecord, folder: Path) -> tuple[Path, Path]:
@@ -78,6 +78,7 @@ def test_cli_reduce_with_a_missing_and_an_unmapped_channel(
         for row in rows:
             writer.writerow([value for index, value in enumerate(row) if index != drop])
     out = tmp_path / "out"
+    # Exit 1: a mapped channel (disp_L) could not be reduced; the others are written.
     assert (
         main(
             [
@@ -94,7 +95,7 @@ def test_cli_reduce_with_a_missing_and_an_unmapped_channel(
                 str(out),
             ]
         )
-        == 0
+        == 1
     )
     err = capsys.readouterr().err.strip().splitlines()
     assert any("'disp_L'" in line and "not in the record" in line for line in err)
@@ -103,6 +104,10 @@ def test_cli_reduce_with_a_missing_and_an_unmapped_channel(
     wheels = list(csv.DictReader((out / "wheels.csv").read_text().splitlines()))
     assert len(wheels) == 32  # the sound load channels are still reduced
     assert "disp_L" in (out / "problems.txt").read_text()
+    import json
+
+    # disp_L dropped, acc_L renamed away, acc_R dead (the fixture): the three failed channels
+    assert json.loads((out / "channels.json").read_text())["failed"] == ["disp_L", "acc_L", "acc_R"]
 
 
 def test_wrong_sampling_rate_is_one_line(
@@ -154,7 +159,8 @@ def test_non_uniform_time_is_refused(tmp_path: Path, capsys: pytest.CaptureFixtu
         )
         == 2
     )
-    assert "RECORD.time" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "RECORD line" in err and ".time" in err and "uniform sampling" in err
 
 
 def test_bad_channel_map_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -207,19 +213,19 @@ def test_displacement_factors_rigid_body_and_stress(
     for index, name in enumerate(("disp_L", "disp_R")):
         channel = next(c for c in result.channels if c["channel"] == name)
         assert channel["ddf_computed"] == pytest.approx(synthetic.truth["ddf"][index], rel=0.02)
-        assert channel["computed_static_displacement"] == pytest.approx(
+        assert channel["computed_static_displacement_m"] == pytest.approx(
             synthetic.truth["static_displacement_max_mm"][index] * 1e-3, rel=0.015
         )
-        assert channel["ddf_calibration"] == pytest.approx(channel["maximum"] / calibration)
+        assert channel["ddf_calibration"] == pytest.approx(channel["maximum_m"] / calibration)
         # The model has no rigid-body movement: the span rises above its rest position
         # between cars (the trace's minimum while the train passes is negative), so none.
-        assert channel["rigid_body_movement"] == 0.0
-        assert channel["net_displacement"] == channel["maximum"]
+        assert channel["rigid_body_movement_m"] == 0.0
+        assert channel["net_displacement_m"] == channel["maximum_m"]
         assert channel["bending_stress_pa"] == pytest.approx(
-            stress * channel["net_displacement"] / calibration
+            stress * channel["net_displacement_m"] / calibration
         )
     loads = [c for c in result.channels if c["quantity"] == "load"]
-    assert all(c["share_below_30_percent_impact"] == 100.0 for c in loads)
+    assert all(c["share_below_30_percent_impact_percent"] == 100.0 for c in loads)
     for wheel in result.wheels:
         assert wheel["impact_percent"] == pytest.approx((wheel["dlf"] - 1.0) * 100.0)
 
@@ -254,11 +260,13 @@ def test_a_rigid_body_movement_is_separated(
         record = dataclasses.replace(synthetic.record, channels=channels)
         result = reduce_record(record, synthetic.channels, train2, speed, 9.80665, middle * 2)
         numbers.append(next(c for c in result.channels if c["channel"] == "disp_L"))
-    assert numbers[0]["rigid_body_movement"] > 0.5e-3
-    assert numbers[1]["rigid_body_movement"] - numbers[0]["rigid_body_movement"] == (
+    assert numbers[0]["rigid_body_movement_m"] > 0.5e-3
+    assert numbers[1]["rigid_body_movement_m"] - numbers[0]["rigid_body_movement_m"] == (
         pytest.approx(0.5e-3, abs=1e-9)
     )
-    assert numbers[1]["net_displacement"] == pytest.approx(numbers[0]["net_displacement"], abs=1e-9)
+    assert numbers[1]["net_displacement_m"] == pytest.approx(
+        numbers[0]["net_displacement_m"], abs=1e-9
+    )
 
 
 def test_cli_reduce_with_static_references(
@@ -285,10 +293,10 @@ def test_cli_reduce_with_static_references(
         str(tmp_path / "out"),
     ]
     code = main([*arguments, "--calibration", "2.68 mm", "--static-stress", "691.11 psi"])
-    assert code == 0
-    summary = json.loads((tmp_path / "out" / "channels.json").read_text())
+    assert code == 1  # the fixture's dead accelerometer acc_R failed; the rest is written
+    summary = json.loads((tmp_path / "out" / "channels.json").read_text())["channels"]
     displacement = next(c for c in summary if c["channel"] == "disp_L")
-    for key in ("ddf_computed", "ddf_calibration", "net_displacement", "bending_stress_pa"):
+    for key in ("ddf_computed", "ddf_calibration", "net_displacement_m", "bending_stress_pa"):
         assert key in displacement
     assert (tmp_path / "out" / "displacements.png").stat().st_size > 0
     capsys.readouterr()

@@ -46,8 +46,18 @@ def register(commands: Any) -> None:
     reduce.add_argument("--train", required=True, help="train preset of the run")
     reduce.add_argument("--speed", required=True, help='train speed, e.g. "30 mph"')
     reduce.add_argument("--bridge", default="uppal1990-open-deck-s2", help="span preset")
-    reduce.add_argument("--entry-time", default="0 s", help="when the first axle reaches the span")
+    reduce.add_argument(
+        "--entry-time",
+        help="when the first axle reaches the span (default: what the record's axle passages "
+        "give, else 0 s)",
+    )
     reduce.add_argument("--rate", type=float, help="expected sampling rate (Hz), checked")
+    reduce.add_argument(
+        "--force",
+        action="store_true",
+        help="reduce at the given --speed and --entry-time with the given --train even when "
+        "the record's axle passages disagree",
+    )
     reduce.add_argument("--gravity", default="9.80665 m/s^2", help="g for static wheel loads")
     reduce.add_argument(
         "--static",
@@ -105,7 +115,9 @@ def register(commands: Any) -> None:
     synthesize.add_argument("--train", default="uppal1990-test-train-2")
     synthesize.add_argument("--bridge", default="uppal1990-open-deck-s2")
     synthesize.add_argument("--speed", default="30 mph")
-    synthesize.add_argument("--noise", type=float, default=0.005, help="fraction of full scale")
+    synthesize.add_argument(
+        "--noise", type=float, default=0.005, help="fraction of full scale, from 0 to 1"
+    )
     synthesize.add_argument("--offset", type=float, default=0.0, help="zero offset (mV)")
     synthesize.add_argument("--drift", help="channel to give a linear drift")
     synthesize.add_argument("--dead", help="channel to make dead")
@@ -116,11 +128,14 @@ def register(commands: Any) -> None:
 def handle_reproduce(arguments: argparse.Namespace) -> int:
     """Print every regenerated value beside the thesis's, then the computed-beside-printed
     values, then why the other tables are not regenerated."""
+    from railbridge.cli.paths import output_directory
+
+    out = None if arguments.out is None else output_directory("--out", arguments.out)
     rows = reproduce_field()
     compared = compared_field()
     reasons = not_regenerated()
-    if arguments.out:
-        for path in write_field_rows(Path(arguments.out), rows, compared, reasons):
+    if out is not None:
+        for path in write_field_rows(out, rows, compared, reasons):
             print(f"wrote {path}", file=sys.stderr)
     if arguments.json:
         document = {
@@ -179,7 +194,21 @@ def write_field_rows(
 
 
 def handle_reduce(arguments: argparse.Namespace) -> int:
-    """Reduce a record; write the tables; print the problems, one line each."""
+    """Reduce a record; write the tables; print the problems, one line each.
+
+    Exit 0 when every mapped channel was reduced, 1 when some could not be (the others are
+    written, and the failures listed in ``channels.json``, ``problems.txt`` and on standard
+    error), 2 on bad input (nothing reduced)."""
+    import math
+
+    from railbridge.cli.paths import output_directory
+    from railbridge.experimental.passage import (
+        MPH,
+        check_duration,
+        check_sampling,
+        checked_passage,
+        estimate_passage,
+    )
     from railbridge.experimental.records import read_channel_map, read_record
     from railbridge.experimental.reduce import reduce_record, write_reduction
     from railbridge.io.units import to_si
@@ -189,33 +218,75 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
         raise InputError(
             "--static-stress", arguments.static_stress, "given together with --calibration"
         )
+    speed = _optional(arguments.speed, "--speed", "speed")
+    gravity = _optional(arguments.gravity, "--gravity", "acceleration")
+    given_entry = None
+    if arguments.entry_time is not None:
+        given_entry = to_si("--entry-time", arguments.entry_time, "time")
+        if not math.isfinite(given_entry):
+            raise InputError("--entry-time", arguments.entry_time, "a finite time")
+    calibration = _optional(arguments.calibration, "--calibration", "length")
+    crawl = _optional(arguments.crawl, "--crawl", "length")
+    static_stress = _optional(arguments.static_stress, "--static-stress", "pressure")
+    assert speed is not None and gravity is not None  # required / defaulted options
+    out = output_directory("--out", arguments.out)
     channels = read_channel_map(arguments.channels)
     record = read_record(arguments.record, rate=arguments.rate)
     train = load_train(arguments.train)
     span = load_span(arguments.bridge)
     static = _scale_weights(arguments)
+    check_sampling(record, channels, train, speed)
+    passage = estimate_passage(record, channels, train)
+    used_speed, notes = checked_passage(
+        passage, speed, arguments.speed, arguments.train, arguments.force
+    )
+    entry_time = 0.0 if given_entry is None else given_entry
+    if passage is not None and used_speed == passage.speed:
+        if given_entry is not None and abs(given_entry - passage.entry_time) > 0.05:
+            notes.append(
+                f"--entry-time: {arguments.entry_time} given; the record's axle passages put "
+                f"the first axle at the span at {passage.entry_time:.4f} s; reduced with that"
+            )
+        entry_time = passage.entry_time
+    check_duration(record, train, used_speed)
     result = reduce_record(
         record,
         channels,
         train,
-        speed=to_si("--speed", arguments.speed, "speed"),
-        gravity=to_si("--gravity", arguments.gravity, "acceleration"),
+        speed=used_speed,
+        gravity=gravity,
         span_length=span.length,
-        entry_time=to_si("--entry-time", arguments.entry_time, "time"),
+        entry_time=entry_time,
         static_loads=static,
         span=span,
-        calibration_displacement=_optional(arguments.calibration, "--calibration", "length"),
-        crawl_displacement=_optional(arguments.crawl, "--crawl", "length"),
-        static_stress=_optional(arguments.static_stress, "--static-stress", "pressure"),
+        calibration_displacement=calibration,
+        crawl_displacement=crawl,
+        static_stress=static_stress,
     )
-    written = write_reduction(result, Path(arguments.out))
+    result.passage = {
+        "given_speed_m_s": speed,
+        "given_speed_mph": speed / MPH,
+        "record": None if passage is None else passage.as_dict(),
+        "used_speed_m_s": used_speed,
+        "used_entry_time_s": entry_time,
+    }
+    result.problems[:0] = notes
+    written = write_reduction(result, out)
     for line in result.problems:
         print(f"railbridge: warning: {line}", file=sys.stderr)
+    if passage is not None:
+        print(
+            f"speed from the record's axle passages: {passage.speed / MPH:.2f} mph "
+            f"± {passage.speed_uncertainty / MPH:.2g} ({passage.speed:.3f} m/s; "
+            f"{passage.matched} of {passage.expected} axles; first axle at the span at "
+            f"{round(passage.entry_time, 4) + 0.0:.4f} s); given {arguments.speed}"
+        )
+    failed = f", {len(result.failed)} failed" if result.failed else ""
     print(
-        f"{len(result.wheels)} wheel loads and {len(result.channels)} channels reduced; "
-        f"wrote {', '.join(str(p) for p in written)}"
+        f"{len(result.wheels)} wheel loads and {len(result.channels)} channels reduced"
+        f"{failed}; wrote {', '.join(str(p) for p in written)}"
     )
-    return 0
+    return 1 if result.failed else 0
 
 
 def handle_static(arguments: argparse.Namespace) -> int:
@@ -307,24 +378,42 @@ def _scale_weights(arguments: argparse.Namespace) -> list[float] | None:
 
 
 def _optional(text: str | None, field: str, quantity: str) -> float | None:
+    """``text`` in SI, which must be positive and finite (None stays None)."""
+    import math
+
     from railbridge.io.units import to_si
 
-    return None if text is None else to_si(field, text, quantity)
+    if text is None:
+        return None
+    value = to_si(field, text, quantity)
+    if not (math.isfinite(value) and value > 0.0):
+        raise InputError(field, text, f"a positive, finite {quantity.replace('_', ' ')}")
+    return value
 
 
 def handle_synthesize(arguments: argparse.Namespace) -> int:
     """Write record.csv, channels.csv and truth.json."""
-    from railbridge.experimental.synthetic import synthetic_record, write_synthetic
-    from railbridge.io.units import to_si
+    from railbridge.cli.paths import output_directory
+    from railbridge.experimental.synthetic import (
+        check_options,
+        synthetic_record,
+        write_synthetic,
+    )
     from railbridge.model.scenario import Scenario
     from railbridge.presets import load_span, load_train
 
-    span = load_span(arguments.bridge)
-    scenario = Scenario(
-        span=span,
-        train=load_train(arguments.train),
-        speed=to_si("--speed", arguments.speed, "speed"),
+    check_options(
+        arguments.noise,
+        arguments.offset,
+        arguments.drift,
+        arguments.dead,
+        ("--noise", "--offset", "--drift", "--dead"),
     )
+    speed = _optional(arguments.speed, "--speed", "speed")
+    assert speed is not None  # defaulted option
+    out = output_directory("--out", arguments.out)
+    span = load_span(arguments.bridge)
+    scenario = Scenario(span=span, train=load_train(arguments.train), speed=speed)
     synthetic = synthetic_record(
         scenario,
         gauge_position=0.5 * span.length - 0.5 * span.segment_length,
@@ -333,7 +422,7 @@ def handle_synthesize(arguments: argparse.Namespace) -> int:
         drift_channel=arguments.drift,
         dead_channel=arguments.dead,
     )
-    for path in write_synthetic(synthetic, Path(arguments.out)):
+    for path in write_synthetic(synthetic, out):
         print(f"wrote {path}")
     return 0
 

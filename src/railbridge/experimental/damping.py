@@ -77,12 +77,20 @@ def fundamental_damping(
     ``cycles`` cycles are reduced by :func:`logarithmic_decrement_damping`.
     """
     x = np.asarray(signal, dtype=float)
+    if x.size < 16:
+        raise InputError("signal", f"{x.size} samples", "a free vibration of 16 or more samples")
     frequency = dominant_frequency(x, time_step, highest)
+    period = round(1.0 / (frequency * time_step))
+    if period * (cycles + 2) > x.size:
+        raise InputError(
+            "signal",
+            f"{x.size * time_step:.3g} s at {frequency:.3g} Hz",
+            f"a free vibration of {cycles + 2} or more cycles of its dominant frequency",
+        )
     nyquist = 0.5 / time_step
     low, high = 0.6 * frequency / nyquist, min(1.6 * frequency / nyquist, 0.99)
     b, a = butter(2, [low, high], btype="bandpass")
     filtered = filtfilt(b, a, x)
     # Skip the filter's start-up (one period) and keep the requested cycles.
-    period = round(1.0 / (frequency * time_step))
     window = filtered[period : period * (cycles + 2)]
     return logarithmic_decrement_damping(window, time_step)

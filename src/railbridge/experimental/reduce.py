@@ -6,8 +6,13 @@ passing time); its DLF is that peak over the wheel's static load (Section 3.7.2.
 displacement channel: the maximum and minimum (the minimum before the train arrives is the
 zero; a rigid-body movement shows as a residual after it leaves). Per acceleration channel:
 the damping ratio by logarithmic decrement (Eq. 3.4) and the dominant frequency of the free
-vibration after the train has left. A channel that is missing, unmapped or dead is reported
-in one line and the others are still reduced.
+vibration after the train has left. A channel that is missing, dead, holds a non-finite value
+or cannot be reduced is reported in one line, listed in :attr:`Reduction.failed`, and the
+others are still reduced; a column of the record that the map does not name is reported too.
+
+Every number in the outputs is SI and its key ends in its unit (``_n``, ``_m``, ``_m_s2``,
+``_s``, ``_hz``, ``_pa``, ``_percent``; DLFs, DDFs and damping ratios are ratios), and
+``channels.json`` is strict JSON (a value that is not finite is written ``null``).
 
 Displacement channels also give the rigid-body movement, "the minimum value of displacement
 from the vertical displacement versus time plots" (Section 5.1.3) while the train passes
@@ -34,7 +39,7 @@ from railbridge.assembly.wheels import wheel_table
 from railbridge.errors import InputError, RailbridgeError
 from railbridge.experimental.damping import dominant_frequency, fundamental_damping
 from railbridge.experimental.design import bending_stress_from_displacement, impact_percent
-from railbridge.experimental.records import Channel, Record
+from railbridge.experimental.records import CIRCUIT_HALF_WIDTH, Channel, Record
 from railbridge.experimental.static import chord_static_displacement
 from railbridge.experimental.statistics import dynamic_displacement_factors, share_below_impact
 from railbridge.model.span import Span
@@ -42,6 +47,19 @@ from railbridge.model.train import Train
 
 #: Table 5.2's impact threshold (%).
 IMPACT_THRESHOLD_PERCENT = 30.0
+#: The free vibration reduced for damping: at most this long after the train has left (s),
+#: 10 s being 6 cycles and their filter start-up down to about 1 Hz, so that a long quiet
+#: tail of noise neither swamps the spectrum nor costs an FFT of the whole record.
+FREE_VIBRATION_WINDOW = 10.0
+#: What channels.json says of its units.
+UNITS = (
+    "SI; each key ends in its unit: _n N, _m m, _m_s2 m/s^2, _s s, _hz Hz, _pa Pa, _mph mph, "
+    "_percent %; dlf, ddf and damping_ratio are ratios"
+)
+#: The unit suffix of a channel's maximum and minimum, by quantity.
+SUFFIX = {"load": "n", "displacement": "m", "acceleration": "m_s2"}
+#: Errors of one channel's reduction that leave the other channels to be reduced.
+CHANNEL_ERRORS = (RailbridgeError, ValueError, ArithmeticError, np.linalg.LinAlgError)
 
 
 @dataclass
@@ -51,9 +69,15 @@ class Reduction:
     wheels: list[dict[str, Any]] = field(default_factory=list)
     channels: list[dict[str, Any]] = field(default_factory=list)
     problems: list[str] = field(default_factory=list)
+    #: mapped channels that could not be reduced (each also has a line in ``problems``)
+    failed: list[str] = field(default_factory=list)
+    #: the speed given, the speed the record's axle passages give and the one used
+    passage: dict[str, Any] = field(default_factory=dict)
     time: np.ndarray | None = None
     #: the zeroed displacement traces (m, downward positive), for the plot
     displacements: dict[str, np.ndarray] = field(default_factory=dict)
+    #: the plot's time span (s): from 1 s before the train to 2 s after it
+    plot_window: tuple[float, float] = (-np.inf, np.inf)
 
 
 def _baseline(
@@ -79,7 +103,7 @@ def reduce_record(
     gravity: float,
     span_length: float,
     entry_time: float = 0.0,
-    circuit_half_width: float = 4 * 0.0254,
+    circuit_half_width: float = CIRCUIT_HALF_WIDTH,
     static_loads: list[float] | None = None,
     span: Span | None = None,
     calibration_displacement: float | None = None,
@@ -103,6 +127,9 @@ def reduce_record(
     if span is not None:
         span_length = span.length
     for name, value in (
+        ("speed", speed),
+        ("gravity", gravity),
+        ("span_length", span_length),
         ("calibration_displacement", calibration_displacement),
         ("crawl_displacement", crawl_displacement),
         ("static_stress", static_stress),
@@ -113,8 +140,17 @@ def reduce_record(
         raise InputError(
             "static_stress", static_stress, "given together with the calibration displacement"
         )
-    result = Reduction()
+    if not np.isfinite(entry_time):
+        raise InputError("entry_time", entry_time, "a finite time")
     mapped = {channel.name for channel in channels}
+    if not mapped & set(record.channels):
+        raise InputError(
+            "--channels",
+            ", ".join(sorted(mapped)),
+            f"a channel map naming at least one of the record's columns "
+            f"({', '.join(record.channels)})",
+        )
+    result = Reduction()
     for name in record.channels:
         if name not in mapped:
             result.problems.append(
@@ -127,104 +163,171 @@ def reduce_record(
             raise InputError("static_loads", len(static_loads), f"{wheels.count} wheel loads")
         static = np.asarray(static_loads, dtype=float)
     exit_time = entry_time + (span_length + train.length) / speed
+    result.plot_window = (entry_time - 1.0, exit_time + 2.0)
     spacing = np.diff(np.unique(wheels.distance))
     half_window = 0.45 * float(spacing.min()) / speed if spacing.size else 0.05
-    time = record.time
-    dt = record.time_step
+    context = _Context(
+        record.time,
+        record.time_step,
+        wheels,
+        static,
+        speed,
+        entry_time,
+        exit_time,
+        half_window,
+        circuit_half_width / speed,
+        span,
+        span_length,
+        calibration_displacement,
+        crawl_displacement,
+        static_stress,
+    )
     for channel in channels:
-        if channel.name not in record.channels:
-            result.problems.append(
-                f"channel {channel.name!r} ({channel.location}) is not in the record; left out"
+        problem = _unusable(record, channel)
+        if problem is None:
+            try:
+                summary, rows = _reduce_channel(channel, record.channels[channel.name], context)
+            except CHANNEL_ERRORS as error:
+                problem = f"channel {channel.name!r} ({channel.location}) failed: {error}"
+            else:
+                result.channels.append(summary)
+                result.wheels.extend(rows)
+                if channel.quantity == "displacement":
+                    result.time = record.time
+                    result.displacements[channel.name] = summary.pop("_trace")
+                for note in summary.pop("_problems"):
+                    result.problems.append(note)
+                continue
+        result.problems.append(problem)
+        result.failed.append(channel.name)
+    return result
+
+
+@dataclass(frozen=True)
+class _Context:
+    """What every channel's reduction needs from the record, the train and the span."""
+
+    time: np.ndarray
+    dt: float
+    wheels: Any
+    static: np.ndarray
+    speed: float
+    entry_time: float
+    exit_time: float
+    half_window: float
+    circuit_width: float
+    span: Span | None
+    span_length: float
+    calibration: float | None
+    crawl: float | None
+    static_stress: float | None
+
+
+def _unusable(record: Record, channel: Channel) -> str | None:
+    """Why a mapped channel cannot be reduced at all, or None."""
+    where = f"channel {channel.name!r} ({channel.location})"
+    if channel.name not in record.channels:
+        return f"{where} is not in the record; left out"
+    raw = record.channels[channel.name]
+    finite = np.isfinite(raw)
+    if not finite.all():
+        line = int(np.argmin(finite)) + 2
+        return (
+            f"{where} has {int(raw.size - finite.sum())} values that are not finite numbers "
+            f"(the first on record line {line}); left out"
+        )
+    if np.ptp(raw) <= 1e-9 * max(1.0, float(np.max(np.abs(raw)))):
+        return f"{where} is dead (constant); left out"
+    return None
+
+
+def _reduce_channel(
+    channel: Channel, raw: np.ndarray, c: _Context
+) -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """One channel's summary (with its trace under ``_trace`` for a displacement channel and
+    its notes under ``_problems``) and, for a load channel, its wheels."""
+    time = c.time
+    values = channel.to_si(raw)
+    quiet_after = c.exit_time + 0.6 * (time[-1] - c.exit_time)
+    values = values - _baseline(time, values, c.entry_time, quiet_after)
+    suffix = SUFFIX[channel.quantity]
+    summary: dict[str, Any] = {
+        "channel": channel.name,
+        "location": channel.location,
+        "quantity": channel.quantity,
+        f"maximum_{suffix}": float(values.max()),
+        f"minimum_{suffix}": float(values.min()),
+        "_problems": [],
+    }
+    rows: list[dict[str, Any]] = []
+    wheels, static = c.wheels, c.static
+    if channel.quantity == "load":
+        if channel.position is None:
+            summary["_problems"].append(
+                f"channel {channel.name!r} has no gauge position; its wheels cannot be told apart"
             )
-            continue
-        raw = record.channels[channel.name]
-        if np.ptp(raw) <= 1e-9 * max(1.0, float(np.max(np.abs(raw)))):
-            result.problems.append(
-                f"channel {channel.name!r} ({channel.location}) is dead (constant); left out"
-            )
-            continue
-        try:
-            values = channel.to_si(raw)
-        except RailbridgeError as error:
-            result.problems.append(f"channel {channel.name!r}: {error}")
-            continue
-        quiet_after = exit_time + 0.6 * (time[-1] - exit_time)
-        values = values - _baseline(time, values, entry_time, quiet_after)
-        summary: dict[str, Any] = {
-            "channel": channel.name,
-            "location": channel.location,
-            "quantity": channel.quantity,
-            "maximum": float(values.max()),
-            "minimum": float(values.min()),
-        }
-        if channel.quantity == "load":
-            if channel.position is None:
-                result.problems.append(
-                    f"channel {channel.name!r} has no gauge position; its "
-                    "wheels cannot be told apart"
+        else:
+            rail = 1 if channel.location.upper().endswith("L") else 2
+            for wheel in np.flatnonzero(wheels.rail == rail):
+                passing = c.entry_time + (channel.position + wheels.distance[wheel]) / c.speed
+                window = np.flatnonzero(np.abs(time - passing) <= c.half_window)
+                if window.size == 0:
+                    continue
+                peak = _circuit_peak(time[window], values[window], c.circuit_width)
+                rows.append(
+                    {
+                        "channel": channel.name,
+                        "vehicle": int(wheels.vehicle[wheel]) + 1,
+                        "axle": int(wheels.axle[wheel]) + 1,
+                        "rail": rail,
+                        "time_s": passing,
+                        "load_n": peak,
+                        "static_n": float(static[wheel]),
+                        "dlf": peak / float(static[wheel]),
+                        "impact_percent": impact_percent(peak, float(static[wheel])),
+                    }
+                )
+            if rows:
+                summary["dlf_max"] = max(w["dlf"] for w in rows)
+                summary["share_below_30_percent_impact_percent"] = share_below_impact(
+                    [w["load_n"] for w in rows],
+                    [w["static_n"] for w in rows],
+                    IMPACT_THRESHOLD_PERCENT,
                 )
             else:
-                rail = 1 if channel.location.upper().endswith("L") else 2
-                width = circuit_half_width / speed
-                for wheel in np.flatnonzero(wheels.rail == rail):
-                    passing = entry_time + (channel.position + wheels.distance[wheel]) / speed
-                    window = np.flatnonzero(np.abs(time - passing) <= half_window)
-                    if window.size == 0:
-                        continue
-                    peak = _circuit_peak(time[window], values[window], width)
-                    result.wheels.append(
-                        {
-                            "channel": channel.name,
-                            "vehicle": int(wheels.vehicle[wheel]) + 1,
-                            "axle": int(wheels.axle[wheel]) + 1,
-                            "rail": rail,
-                            "time_s": passing,
-                            "load_n": peak,
-                            "static_n": float(static[wheel]),
-                            "dlf": peak / float(static[wheel]),
-                            "impact_percent": impact_percent(peak, float(static[wheel])),
-                        }
-                    )
-                mine = [w for w in result.wheels if w["channel"] == channel.name]
-                if mine:
-                    summary["dlf_max"] = max(w["dlf"] for w in mine)
-                    summary["share_below_30_percent_impact"] = share_below_impact(
-                        [w["load_n"] for w in mine],
-                        [w["static_n"] for w in mine],
-                        IMPACT_THRESHOLD_PERCENT,
-                    )
-        if channel.quantity == "displacement":
-            result.time = time
-            result.displacements[channel.name] = values
-            summary.update(
-                _displacement_numbers(
-                    channel,
-                    time,
-                    values,
-                    wheels,
-                    static,
-                    speed,
-                    entry_time,
-                    span,
-                    span_length,
-                    calibration_displacement,
-                    crawl_displacement,
-                    static_stress,
+                summary["_problems"].append(
+                    f"channel {channel.name!r}: no wheel passes its gauge within the record"
                 )
+    if channel.quantity == "displacement":
+        summary["_trace"] = values
+        summary.update(
+            _displacement_numbers(
+                channel,
+                time,
+                values,
+                wheels,
+                static,
+                c.speed,
+                c.entry_time,
+                c.span,
+                c.span_length,
+                c.calibration,
+                c.crawl,
+                c.static_stress,
             )
-        if channel.quantity == "acceleration":
-            free = values[time > exit_time]
-            try:
-                ratio, frequency = fundamental_damping(free, dt)
-                summary["damping_ratio"] = ratio
-                summary["frequency_hz"] = frequency
-                summary["spectrum_frequency_hz"] = dominant_frequency(free, dt, 60.0)
-            except InputError as error:
-                result.problems.append(
-                    f"channel {channel.name!r}: no free vibration to reduce ({error})"
-                )
-        result.channels.append(summary)
-    return result
+        )
+    if channel.quantity == "acceleration":
+        free = values[(time > c.exit_time) & (time <= c.exit_time + FREE_VIBRATION_WINDOW)]
+        try:
+            ratio, frequency = fundamental_damping(free, c.dt)
+            summary["damping_ratio"] = ratio
+            summary["frequency_hz"] = frequency
+            summary["spectrum_frequency_hz"] = dominant_frequency(free, c.dt, 60.0)
+        except InputError as error:
+            summary["_problems"].append(
+                f"channel {channel.name!r}: no free vibration to reduce ({error})"
+            )
+    return summary, rows
 
 
 def _displacement_numbers(
@@ -251,41 +354,66 @@ def _displacement_numbers(
     numbers: dict[str, Any] = {}
     if passing.any():
         rigid = max(0.0, float(values[passing].min()))
-        numbers["rigid_body_movement"] = rigid
-        numbers["net_displacement"] = peak - rigid
+        numbers["rigid_body_movement_m"] = rigid
+        numbers["net_displacement_m"] = peak - rigid
     computed = None
     if span is not None:
         rail = 1 if channel.location.upper().endswith("L") else 2
         chord = 1 if span.rail_offsets[rail - 1] <= 0.5 * span.chord_spacing else 2
         computed = chord_static_displacement(span, wheels, static, chord=chord, section=gauge)
-        numbers["computed_static_displacement"] = computed
+        numbers["computed_static_displacement_m"] = computed
     factors = dynamic_displacement_factors(peak, calibration, computed, crawl)
     numbers.update({f"ddf_{name}": value for name, value in factors.items()})
-    if static_stress is not None and calibration is not None and "net_displacement" in numbers:
+    if static_stress is not None and calibration is not None and "net_displacement_m" in numbers:
         numbers["bending_stress_pa"] = bending_stress_from_displacement(
-            numbers["net_displacement"], calibration, static_stress
+            numbers["net_displacement_m"], calibration, static_stress
         )
     return numbers
 
 
 def _circuit_peak(time: np.ndarray, values: np.ndarray, half_width: float) -> float:
     """The amplitude of the circuit's triangular influence that best fits ``values``, its
-    centre searched over the window (least squares: ``A = Σ y h / Σ h²``)."""
-    best_score, best_amplitude = -np.inf, float(values.max())
-    for centre in time:
-        shape = np.clip(1.0 - np.abs(time - centre) / half_width, 0.0, None)
-        norm = float(shape @ shape)
-        if norm == 0.0:
-            continue
-        score = float(values @ shape) / np.sqrt(norm)
-        if score > best_score:
-            best_score, best_amplitude = score, float(values @ shape) / norm
-    return best_amplitude
+    centre searched over the window's samples and then to a sixteenth of a sample about the
+    best one (least squares: ``A = Σ y h / Σ h²``; a centre off by half a sample would bias
+    the amplitude by up to half a sample over the half-width, 3 % at 30 mph and 500 Hz)."""
+    step = float(time[1] - time[0]) if time.size > 1 else half_width
+
+    def fit(centres: np.ndarray) -> tuple[float, float]:
+        best_score, best_amplitude, best_centre = -np.inf, float(values.max()), float(time[0])
+        for centre in centres:
+            shape = np.clip(1.0 - np.abs(time - centre) / half_width, 0.0, None)
+            norm = float(shape @ shape)
+            if norm == 0.0:
+                continue
+            score = float(values @ shape) / np.sqrt(norm)
+            if score > best_score:
+                best_score, best_amplitude = score, float(values @ shape) / norm
+                best_centre = float(centre)
+        return best_amplitude, best_centre
+
+    _, centre = fit(time)
+    amplitude, _ = fit(centre + step * np.linspace(-1.0, 1.0, 33))
+    return amplitude
+
+
+def _strict(value: Any) -> Any:
+    """``value`` with every float that is not finite replaced by None (JSON's ``null``: the
+    JSON grammar has no NaN or infinity)."""
+    if isinstance(value, dict):
+        return {key: _strict(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [_strict(item) for item in value]
+    if isinstance(value, float | np.floating) and not np.isfinite(value):
+        return None
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
 
 
 def write_reduction(result: Reduction, folder: Path) -> list[Path]:
-    """``wheels.csv``, ``channels.json`` and ``problems.txt`` (and, if matplotlib is
-    installed, ``dlf.png`` and ``displacements.png``) in ``folder``."""
+    """``wheels.csv``, ``channels.json`` (``{"units", "passage", "channels", "failed",
+    "problems"}``) and ``problems.txt`` (and, if matplotlib is installed, ``dlf.png`` and
+    ``displacements.png``) in ``folder``."""
     folder.mkdir(parents=True, exist_ok=True)
     written = []
     path = folder / "wheels.csv"
@@ -306,7 +434,14 @@ def write_reduction(result: Reduction, folder: Path) -> list[Path]:
         writer.writerows(result.wheels)
     written.append(path)
     path = folder / "channels.json"
-    path.write_text(json.dumps(result.channels, indent=1), encoding="utf-8")
+    document = {
+        "units": UNITS,
+        "passage": result.passage,
+        "channels": result.channels,
+        "failed": result.failed,
+        "problems": result.problems,
+    }
+    path.write_text(json.dumps(_strict(document), indent=1, allow_nan=False), encoding="utf-8")
     written.append(path)
     path = folder / "problems.txt"
     path.write_text("".join(f"{line}\n" for line in result.problems), encoding="utf-8")
@@ -314,12 +449,15 @@ def write_reduction(result: Reduction, folder: Path) -> list[Path]:
     try:
         from railbridge.plotting.field import plot_displacements, plot_wheel_dlf
 
-        path = folder / "dlf.png"
-        plot_wheel_dlf(result.wheels, path)
-        written.append(path)
+        if result.wheels:
+            path = folder / "dlf.png"
+            plot_wheel_dlf(result.wheels, path)
+            written.append(path)
         if result.displacements and result.time is not None:
             path = folder / "displacements.png"
-            plot_displacements(result.time, result.displacements, result.channels, path)
+            start, end = np.searchsorted(result.time, result.plot_window)
+            traces = {name: trace[start:end] for name, trace in result.displacements.items()}
+            plot_displacements(result.time[start:end], traces, result.channels, path)
             written.append(path)
     except (ImportError, RailbridgeError):
         pass

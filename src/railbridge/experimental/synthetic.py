@@ -16,15 +16,36 @@ from typing import Any
 
 import numpy as np
 
-from railbridge.experimental.records import Channel, Record
+from railbridge.errors import InputError
+from railbridge.experimental.records import CIRCUIT_HALF_WIDTH, Channel, Record
 from railbridge.io.units import KIP, MM
 from railbridge.io.units import STANDARD_GRAVITY as G0
 from railbridge.model.scenario import Scenario
 from railbridge.post.midspan import midspan_weights
 from railbridge.solve.simulate import simulate
 
-#: Half-width of the shear-load circuit's influence zone (Section 3.4.1: "a few inches").
-CIRCUIT_HALF_WIDTH = 4 * 0.0254
+#: The channels of a synthetic record.
+CHANNEL_NAMES = ("load_L", "load_R", "disp_L", "disp_R", "acc_L", "acc_R")
+#: The largest noise (a fraction of each channel's full scale): noise as large as the signal.
+NOISE_MAX = 1.0
+
+
+def check_options(
+    noise: float,
+    offset_mv: float,
+    drift_channel: str | None,
+    dead_channel: str | None,
+    names: tuple[str, str, str, str] = ("noise", "offset_mv", "drift_channel", "dead_channel"),
+) -> None:
+    """Refuse, in one line naming ``names[i]``, a noise outside ``[0, NOISE_MAX]``, an offset
+    that is not finite, or a drifting or dead channel the record does not have."""
+    if not (np.isfinite(noise) and 0.0 <= noise <= NOISE_MAX):
+        raise InputError(names[0], noise, f"a fraction of full scale from 0 to {NOISE_MAX:g}")
+    if not np.isfinite(offset_mv):
+        raise InputError(names[1], offset_mv, "a finite zero offset (mV)")
+    for name, channel in zip(names[2:], (drift_channel, dead_channel), strict=True):
+        if channel is not None and channel not in CHANNEL_NAMES:
+            raise InputError(name, channel, f"one of the channels {', '.join(CHANNEL_NAMES)}")
 
 
 @dataclass(frozen=True)
@@ -53,6 +74,7 @@ def synthetic_record(
     and DLF, the span's damping ratio and damped fundamental frequency, and the midspan
     displacement maxima (dynamic and static) with their ratio, the run's DDF.
     """
+    check_options(noise, offset_mv, drift_channel, dead_channel)
     scenario = replace(scenario, run_out=max(scenario.run_out, 4.0))
     response = simulate(scenario)
     dt = scenario.time_step

@@ -37,8 +37,8 @@ def plot_displacements(
     for name, values in traces.items():
         (line,) = axes.plot(time, 1e3 * values, linewidth=0.8, label=name)
         row = numbers.get(name, {})
-        if "rigid_body_movement" in row:
-            axes.axhline(1e3 * row["rigid_body_movement"], color=line.get_color(), linestyle=":")
+        if "rigid_body_movement_m" in row:
+            axes.axhline(1e3 * row["rigid_body_movement_m"], color=line.get_color(), linestyle=":")
     axes.invert_yaxis()
     axes.set_xlabel("time (s)")
     axes.set_ylabel("displacement (mm, down)")
