@@ -188,3 +188,32 @@ def test_reproduce_out_naming_a_file_is_one_line(
     assert main(["field", "reproduce", "--out", str(existing)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--out" in err and "existing file" in err
+
+
+def test_without_a_load_channel_the_speed_is_said_unchecked(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The same record read as an LVDT: no load circuit to read the axles from, so the
+    # given speed is used, with one warning saying it was not checked.
+    code = _reduce("passage.csv", "map-displacement-only.csv", tmp_path / "out")
+    captured = capsys.readouterr()
+    assert code == 0
+    assert captured.err.strip().splitlines() == [
+        "railbridge: warning: --speed not checked: the record has no load channel with a "
+        "gauge position and axle pulses"
+    ]
+    document = json.loads((tmp_path / "out" / "channels.json").read_text())
+    assert document["passage"]["record"] is None
+    assert document["passage"]["used_speed_m_s"] == pytest.approx(30 * 0.44704)
+
+
+def test_a_given_entry_time_that_disagrees_is_said(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # The first axle reaches the span at t = 0 (make_corpus.py); 0.3 s given is 150 samples
+    # off: reduced with the record's, and said.
+    assert _reduce("passage.csv", "channels.csv", tmp_path / "out", "--entry-time", "0.3 s") == 0
+    err = capsys.readouterr().err
+    assert "--entry-time: 0.3 s given" in err and "at 0.0000 s; reduced with that" in err
+    document = json.loads((tmp_path / "out" / "channels.json").read_text())
+    assert document["passage"]["used_entry_time_s"] == pytest.approx(0.0, abs=1e-3)

@@ -242,10 +242,11 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
     )
     entry_time = 0.0 if given_entry is None else given_entry
     if passage is not None and used_speed == passage.speed:
-        if given_entry is not None and abs(given_entry - passage.entry_time) > 0.05:
+        late = abs(given_entry - passage.entry_time) if given_entry is not None else 0.0
+        if late > 2.0 * record.time_step:  # more than the passage fit's timing, said
             notes.append(
                 f"--entry-time: {arguments.entry_time} given; the record's axle passages put "
-                f"the first axle at the span at {passage.entry_time:.4f} s; reduced with that"
+                f"the first axle at the span at {_seconds(passage.entry_time)}; reduced with that"
             )
         entry_time = passage.entry_time
     check_duration(record, train, used_speed)
@@ -277,9 +278,9 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
     if passage is not None:
         print(
             f"speed from the record's axle passages: {passage.speed / MPH:.2f} mph "
-            f"± {passage.speed_uncertainty / MPH:.2g} ({passage.speed:.3f} m/s; "
+            f"+/- {passage.speed_uncertainty / MPH:.2g} ({passage.speed:.3f} m/s; "
             f"{passage.matched} of {passage.expected} axles; first axle at the span at "
-            f"{round(passage.entry_time, 4) + 0.0:.4f} s); given {arguments.speed}"
+            f"{_seconds(passage.entry_time)}); given {arguments.speed}"
         )
     failed = f", {len(result.failed)} failed" if result.failed else ""
     print(
@@ -287,6 +288,11 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
         f"{failed}; wrote {', '.join(str(p) for p in written)}"
     )
     return 1 if result.failed else 0
+
+
+def _seconds(value: float) -> str:
+    """``value`` s to 0.1 ms, without a negative zero."""
+    return f"{round(value, 4) + 0.0:.4f} s"
 
 
 def handle_static(arguments: argparse.Namespace) -> int:

@@ -150,7 +150,15 @@ def estimate_passage(record: Record, channels: list[Channel], train: Train) -> P
     closest = min(float(np.diff(d).min()) for _, _, d in problems)
     # The proposal from the channel with the most pulses, then all channels fitted together.
     name, pulses, distances = max(problems, key=lambda item: item[1].size)
-    slope, intercept = _best_proposal(pulses, heights[name], distances, closest)
+    expected = int(sum(d.size for _, _, d in problems))
+    names = tuple(item[0] for item in problems)
+    proposal = _best_proposal(pulses, heights[name], distances, closest)
+    if proposal is None:  # no two pulses a train could make
+        return Passage(
+            math.nan, math.nan, math.nan, 0, expected, math.inf, POSITION_TOLERANCE, names
+        )
+    slope, intercept = proposal
+    times = where = np.zeros(0)
     for _ in range(3):
         pairs = [_matches(p, d, slope, intercept, closest) for _, p, d in problems]
         times = np.concatenate([t for t, _ in pairs])
@@ -158,6 +166,10 @@ def estimate_passage(record: Record, channels: list[Channel], train: Train) -> P
         if times.size < 2:
             break
         slope, intercept = np.polyfit(where, times, 1)
+    if times.size < 2:
+        return Passage(
+            math.nan, math.nan, math.nan, 0, expected, math.inf, POSITION_TOLERANCE, names
+        )
     residual = times - (intercept + slope * where)
     speed = 1.0 / float(slope)
     spread = float(np.sum((where - where.mean()) ** 2))
@@ -169,10 +181,10 @@ def estimate_passage(record: Record, channels: list[Channel], train: Train) -> P
         speed_uncertainty=2.0 * slope_error * speed**2,
         entry_time=start + float(intercept),
         matched=int(times.size),
-        expected=int(sum(d.size for _, _, d in problems)),
+        expected=expected,
         worst_offset=float(np.max(np.abs(residual))) * speed,
         tolerance=max(POSITION_TOLERANCE, speed * dt),
-        channels=tuple(item[0] for item in problems),
+        channels=names,
     )
 
 
@@ -181,10 +193,11 @@ def _best_proposal(
     heights: NDArray[np.float64],
     distances: NDArray[np.float64],
     closest: float,
-) -> tuple[float, float]:
+) -> tuple[float, float] | None:
     """The ``(1/V, t_0)`` proposed by a pair of pulses and a pair of axles that puts a pulse
-    nearest to the most axles (ties: the smaller sum of squared misses). Only the largest
-    ``3 n`` pulses propose (``n`` axles), so that noise cannot make the search slow."""
+    nearest to the most axles (ties: the smaller sum of squared misses), None if no pair gives
+    a speed in :data:`SPEED_RANGE`. Only the largest ``3 n`` pulses propose (``n`` axles), so
+    that noise cannot make the search slow."""
     if pulses.size > 3 * distances.size:
         pulses = np.sort(pulses[np.argsort(heights)[-3 * distances.size :]])
     first, second = np.triu_indices(pulses.size, 1)
@@ -197,9 +210,7 @@ def _best_proposal(
     keep = (slope > 1.0 / SPEED_RANGE[1]) & (slope < 1.0 / SPEED_RANGE[0])
     slope, intercept = slope[keep], intercept[keep]
     if slope.size == 0:
-        raise InputError(
-            "RECORD", f"{pulses.size} load pulses", "pulses a train could make (0.2-67 m/s)"
-        )
+        return None
     best_score, best = -math.inf, (float(slope[0]), float(intercept[0]))
     for chunk in range(0, slope.size, 20000):
         b = slope[chunk : chunk + 20000, None]
