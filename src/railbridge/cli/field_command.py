@@ -235,8 +235,17 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
     train = load_train(arguments.train)
     span = load_span(arguments.bridge)
     static = _scale_weights(arguments)
-    check_sampling(record, channels, train, speed)
-    passage = estimate_passage(record, channels, train)
+    try:
+        check_sampling(record, channels, train, speed)
+    except InputError:
+        # Too coarse at the given speed; if the record's own passages fit the train, it is
+        # the speed that is wrong (said by checked_passage below), else the record.
+        passage = estimate_passage(record, channels, train)
+        if passage is None or not passage.fits:
+            raise
+        check_sampling(record, channels, train, passage.speed)
+    else:
+        passage = estimate_passage(record, channels, train)
     used_speed, notes = checked_passage(
         passage, speed, arguments.speed, arguments.train, arguments.force
     )

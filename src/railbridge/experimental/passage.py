@@ -12,7 +12,9 @@ least squares for ``1/V`` and ``t_0``.
 
 The match also checks the train: with the right train every axle finds its pulse and the
 pulses lie on one straight line of time against axle distance; with the wrong train's
-layout axles go unmatched or lie off the line by more than :data:`POSITION_TOLERANCE`.
+layout axles go unmatched or lie off the line by more than :data:`POSITION_TOLERANCE`. A
+train whose speed changes during the passage bends the line (a least-squares line is ``a T²/12``
+off it at the ends): more than about 0.55 % over a 30 mph passage also fails, and needs ``--force``.
 """
 
 from __future__ import annotations
@@ -318,11 +320,15 @@ def checked_passage(
     estimate = passage.speed / MPH
     uncertainty = passage.speed_uncertainty / MPH
     if not passage.fits:
+        found = (
+            f"{passage.matched} of {passage.expected} axles found, the worst "
+            f"{1e3 * passage.worst_offset:.0f} mm off, {1e3 * passage.tolerance:.0f} mm allowed"
+            if passage.matched
+            else f"no two of the record's load pulses fit {SPEED_RANGE[0]}-{SPEED_RANGE[1]} m/s"
+        )
         allowed = (
             f"a train whose axle layout fits the record's axle passages at one speed "
-            f"({passage.matched} of {passage.expected} axles found, the worst "
-            f"{1e3 * passage.worst_offset:.0f} mm off, {1e3 * passage.tolerance:.0f} mm "
-            "allowed); check --train, or pass --force"
+            f"({found}); check --train, or pass --force"
         )
         if not force:
             raise InputError("--train", train_name, allowed)
