@@ -183,6 +183,7 @@ def read_record(path: str | Path, rate: float | None = None) -> Record:
                 skiprows=1,
                 dtype=np.float64,
                 encoding="utf-8-sig",
+                quotechar='"',
                 ndmin=2,
             )
     except UnicodeDecodeError as error:
