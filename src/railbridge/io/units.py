@@ -2,10 +2,21 @@
 
 The core works in SI (m, kg, s, N, Pa). Quantities in files and on the command line are
 written like ``"138 in"``, ``"1.65e6 psi"``, ``"50 mph"``, ``"654.14 lbf*s^2/in"`` or SI.
+
+The grammar is strict and is checked here, token by token, before pint sees a unit: a number
+(digits with an optional sign, decimal point and exponent) followed by a unit expression
+(unit names joined by ``*`` and ``/``, with small whole exponents ``^2`` or ``**2`` and
+parentheses). Two forms more are accepted because the thesis's data are written that way:
+a sum of quantities of one dimension (``"11 ft + 6 in"``) and a quantity divided by one
+parenthesised quantity (a unit weight over ``g``: ``"0.034722 lbf/in^3 / (386.4 in/s^2)"``).
+Nothing is evaluated as an expression, so ``"13,4 m/s"``, ``"30 mph 2"``, ``"mph"`` and
+``"9**9**9 mph"`` are refused in one line instead of being misread or hanging.
 """
 
 from __future__ import annotations
 
+import math
+import re
 from functools import lru_cache
 from typing import Any
 
@@ -73,35 +84,201 @@ def registry() -> pint.UnitRegistry:  # type: ignore[type-arg]
     return pint.UnitRegistry()
 
 
+#: Longest quantity string accepted (the longest the thesis's data need is 36 characters).
+MAX_LENGTH = 120
+#: Largest exponent magnitude of a unit (``m^4`` is the largest in use).
+MAX_EXPONENT = 12
+#: Deepest nesting of parentheses in a unit expression.
+MAX_DEPTH = 3
+
+_TOKEN = re.compile(
+    r"\s*(?:"
+    r"(?P<number>[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)(?![\d.])"
+    r"|(?P<name>[A-Za-z_\u00b5\u03bc\u00b0\u03a9][A-Za-z_0-9\u00b5\u03bc\u00b0\u03a9]*)"
+    r"|(?P<power>\*\*|\^)"
+    r"|(?P<operator>[*/+()])"
+    r")"
+)
+
+
+class _Refused(Exception):
+    """A quantity string outside the grammar; ``reason`` says where, in a few words."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
+
+
+def _tokens(text: str) -> list[tuple[str, str]]:
+    """``(kind, text)`` of each token of ``text``; anything else is refused."""
+    tokens: list[tuple[str, str]] = []
+    position = 0
+    stripped = text.rstrip()
+    while position < len(stripped):
+        match = _TOKEN.match(stripped, position)
+        if match is None or match.end() == position:
+            rest = stripped[position:].lstrip()
+            if rest[:1] == ",":
+                raise _Refused("a decimal point, not a comma")
+            raise _Refused(f"found {rest[:1]!r}")
+        kind = match.lastgroup
+        assert kind is not None
+        tokens.append((kind, match.group(kind)))
+        position = match.end()
+    return tokens
+
+
+class _Parser:
+    """Recursive descent over the tokens of one quantity (see the module docstring).
+
+    ``sum := term ('+' term)*``, ``term := quantity ('/' '(' quantity ')')?``,
+    ``quantity := number unit?``, ``unit := factor (('*' | '/') factor)*``,
+    ``factor := (name | '(' unit ')') (power integer)?``.
+    """
+
+    def __init__(self, tokens: list[tuple[str, str]]) -> None:
+        self.tokens = tokens
+        self.index = 0
+
+    def peek(self, offset: int = 0) -> tuple[str, str]:
+        at = self.index + offset
+        return self.tokens[at] if at < len(self.tokens) else ("end", "")
+
+    def take(self) -> tuple[str, str]:
+        token = self.peek()
+        self.index += 1
+        return token
+
+    def sum(self) -> list[tuple[float, str, float, str]]:
+        terms = [self.term()]
+        while self.peek() == ("operator", "+"):
+            self.take()
+            terms.append(self.term())
+        if self.peek()[0] != "end":
+            raise _Refused(f"nothing after the unit (found {self.peek()[1]!r})")
+        return terms
+
+    def term(self) -> tuple[float, str, float, str]:
+        number, unit = self.quantity()
+        if self.peek() == ("operator", "/") and self.peek(1) == ("operator", "("):
+            self.take()
+            self.take()
+            divisor, divisor_unit = self.quantity()
+            if self.take() != ("operator", ")"):
+                raise _Refused("a ')' after the divisor")
+            return number, unit, divisor, divisor_unit
+        return number, unit, 1.0, ""
+
+    def quantity(self) -> tuple[float, str]:
+        kind, text = self.take()
+        if kind != "number":
+            raise _Refused("a number first" if kind == "name" else "a number and a unit")
+        number = float(text)
+        if not math.isfinite(number):
+            raise _Refused("a finite number")
+        if self.peek()[0] == "power":
+            raise _Refused("a plain number, not an expression")
+        start = self.index
+        if self.peek()[0] == "name" or self.peek() == ("operator", "("):
+            self.unit(0)
+        unit = " ".join(token for _, token in self.tokens[start : self.index])
+        return number, unit
+
+    def unit(self, depth: int) -> None:
+        self.factor(depth)
+        while self.peek() in (("operator", "*"), ("operator", "/")):
+            if self.peek() == ("operator", "/") and self.peek(2)[0] == "number":
+                return  # the divisor of a term: ``... / (386.4 in/s^2)``
+            self.take()
+            self.factor(depth)
+
+    def factor(self, depth: int) -> None:
+        kind, text = self.take()
+        if kind == "operator" and text == "(":
+            if depth >= MAX_DEPTH:
+                raise _Refused(f"at most {MAX_DEPTH} levels of parentheses")
+            self.unit(depth + 1)
+            if self.take() != ("operator", ")"):
+                raise _Refused("a ')' to close the unit")
+        elif kind != "name":
+            raise _Refused("a unit name" if kind != "number" else "one number, then a unit")
+        if self.peek()[0] == "power":
+            self.take()
+            kind, text = self.take()
+            if kind != "number" or not re.fullmatch(r"[+-]?\d+", text):
+                raise _Refused("a whole-number exponent")
+            if abs(int(text)) > MAX_EXPONENT:
+                raise _Refused(f"an exponent of at most {MAX_EXPONENT}")
+
+
+def _quantity(text: str) -> Any:
+    """The pint quantity of ``text`` if it follows the grammar, else :class:`_Refused`."""
+    if len(text) > MAX_LENGTH:
+        raise _Refused(f"at most {MAX_LENGTH} characters")
+    terms = _Parser(_tokens(text)).sum()
+    ureg = registry()
+    total: Any = None
+    for number, unit, divisor, divisor_unit in terms:
+        try:
+            value: Any = ureg.Quantity(number, ureg.parse_units(unit) if unit else "")
+            if divisor_unit or divisor != 1.0:
+                value = value / ureg.Quantity(
+                    divisor, ureg.parse_units(divisor_unit) if divisor_unit else ""
+                )
+            total = value if total is None else total + value
+        except pint.errors.DimensionalityError:
+            raise _Refused("terms of one dimension") from None
+        except ZeroDivisionError:
+            raise _Refused("a divisor other than zero") from None
+        except Exception:  # pint raises several kinds of errors for unknown names
+            raise _Refused(f"units pint knows ({unit or divisor_unit!r} is not one)") from None
+    return total
+
+
+def quantity_text(field: str, value: Any, allowed: str) -> Any:
+    """The pint quantity of ``value``, a string in the strict grammar of this module.
+
+    ``allowed`` is the message of the error raised (naming ``field``) when ``value`` is not
+    such a string; the grammar's reason is appended in parentheses. For callers that need
+    the unit of a quantity other than through :func:`to_si`.
+    """
+    if not isinstance(value, str):
+        raise InputError(field, value, allowed)
+    try:
+        return _quantity(value)
+    except _Refused as refused:
+        raise InputError(field, value, f"{allowed} ({refused.reason})") from None
+
+
 def to_si(field: str, value: Any, dimension: str) -> float:
     """Parse ``value`` (a string with a unit) and return its magnitude in SI units.
 
     Raises :class:`~railbridge.errors.InputError` naming ``field`` when the value is not a
-    quantity, has no unit, or has a unit of the wrong dimension.
+    number followed by a unit (see the module docstring for the grammar), has no unit, has a
+    unit of the wrong dimension, or is not finite in SI.
     """
     wanted, unit = DIMENSIONS[dimension]
     example = EXAMPLES[dimension]
+    allowed = f"a number and a unit, such as {example}"
     if isinstance(value, bool) or not isinstance(value, str | int | float):
-        raise InputError(field, value, f"a quantity with a unit, such as {example}")
+        raise InputError(field, value, allowed)
     if isinstance(value, int | float):
-        if dimension == "angle":
+        if dimension == "angle" and math.isfinite(value):
             return float(value)
-        raise InputError(field, value, f"a quantity with a unit, such as {example}")
-    ureg = registry()
-    try:
-        quantity: Any = ureg.Quantity(value)
-    except Exception as error:  # pint raises several kinds of parse errors
-        raise InputError(field, value, f"a quantity with a unit, such as {example}") from error
-    if not isinstance(quantity, pint.Quantity):
-        raise InputError(field, value, f"a quantity with a unit, such as {example}")
+        raise InputError(field, value, allowed)
+    quantity = quantity_text(field, value, allowed)
     if dimension == "angle":
         if not quantity.dimensionless:
             raise InputError(field, value, f"an angle, such as {example}")
-        return float(quantity.to("rad").magnitude)
-    if quantity.dimensionless:
-        raise InputError(field, value, f"a quantity with a unit, such as {example}")
-    if not quantity.check(wanted):
+        magnitude = float(quantity.to("rad").magnitude)
+    elif quantity.dimensionless:
+        raise InputError(field, value, allowed)
+    elif not quantity.check(wanted):
         raise InputError(
             field, value, f"a {dimension.replace('_', ' ')} ({wanted}), such as {example}"
         )
-    return float(quantity.to(unit).magnitude)
+    else:
+        magnitude = float(quantity.to(unit).magnitude)
+    if not math.isfinite(magnitude):
+        raise InputError(field, value, f"a finite quantity, such as {example}")
+    return magnitude
