@@ -49,8 +49,9 @@ def test_run_json_has_the_summary_keys(capsys: pytest.CaptureFixture[str]) -> No
         "dynamic_load_factor",
     ):
         assert len(data[key]) == 2
-    # Eq. 4.10 for the card values (10 lumped segments): f1 = 28.72 Hz for one chord.
-    assert data["fundamental_frequency_hz"] == pytest.approx(28.72, abs=0.01)
+    # Eq. 4.10 for the card values (10 lumped segments) with the presets' g = 386.4 in/s^2:
+    # f1 = 28.73 Hz for one chord (docs/errata.md); 0.01 Hz is the rounding of that value.
+    assert data["fundamental_frequency_hz"] == pytest.approx(28.73, abs=0.01)
     assert 1.0 < data["dynamic_displacement_factor"][0] < 1.3
 
 

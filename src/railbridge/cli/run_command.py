@@ -8,7 +8,8 @@ import sys
 from dataclasses import replace
 from typing import Any
 
-from railbridge.io.scenario_file import read_scenario_file, scenario_from_document
+from railbridge.errors import InputError
+from railbridge.io.scenario_file import read_scenario_file, scenario_from_document, section
 from railbridge.model.scenario import Scenario
 from railbridge.solve.simulate import simulate
 
@@ -48,24 +49,47 @@ def register(commands: Any) -> None:
     parser.set_defaults(handler=handle)
 
 
-def scenario_from_arguments(arguments: argparse.Namespace) -> Scenario:
-    """The scenario file (if any) with the command-line options applied on top."""
+def _preset_option(option: str, name: str, table: dict[str, Any], kind: str) -> dict[str, Any]:
+    """The file's ``[kind]`` table with ``--kind NAME`` as its preset (see the merging rule
+    in :func:`scenario_from_arguments`)."""
+    if table and "preset" not in table:
+        given = "type" if "type" in table else ("vehicles" if kind == "train" else "fields")
+        raise InputError(
+            option,
+            name,
+            f"no {option} with a scenario file whose [{kind}] has no preset "
+            f"(it gives its own {given}); set {kind}.preset in the file instead",
+        )
+    return {**table, "preset": name}
+
+
+def scenario_document(arguments: argparse.Namespace) -> tuple[dict[str, Any], list[str]]:
+    """The scenario document that ``railbridge run`` runs, and notes on the defaults it used.
+
+    The merging rule: ``--bridge NAME`` and ``--train NAME`` stand for ``preset = NAME`` in
+    the file's ``[bridge]`` and ``[train]``, so the file's other fields there (segments,
+    damping_ratio, vehicles = K, ...) still apply on top of the new preset. A file whose table
+    has no preset (a bridge given field by field, ``type = "single-beam"``, a train's own
+    ``[[train.vehicles]]``) cannot take the option: that is an error, not a silent choice.
+    Without a bridge or train anywhere the defaults are used, and a note says so.
+    """
     document: dict[str, Any] = read_scenario_file(arguments.scenario) if arguments.scenario else {}
-    bridge = dict(document.get("bridge", {}))
-    train = dict(document.get("train", {}))
-    run = dict(document.get("run", {}))
+    bridge = section(document, "bridge")
+    train = section(document, "train")
+    run = section(document, "run")
+    notes: list[str] = []
     if arguments.bridge:
-        bridge = {"preset": arguments.bridge}
+        bridge = _preset_option("--bridge", arguments.bridge, bridge, "bridge")
     elif not bridge:
         bridge = {"preset": DEFAULT_BRIDGE}
+        notes.append(f"no [bridge] given; using the preset {DEFAULT_BRIDGE}")
     if arguments.train:
-        train = {"preset": arguments.train}
+        train = _preset_option("--train", arguments.train, train, "train")
     elif not train:
         train = {"preset": DEFAULT_TRAIN}
-    keep = arguments.vehicles
-    if keep is not None and "preset" in train:
-        train["vehicles"] = keep
-        keep = None
+        notes.append(f"no [train] given; using the preset {DEFAULT_TRAIN}")
+    if arguments.vehicles is not None and "preset" in train:
+        train["vehicles"] = arguments.vehicles
     if arguments.segments is not None:
         bridge["segments"] = arguments.segments
     if arguments.damping is not None:
@@ -81,12 +105,37 @@ def scenario_from_arguments(arguments: argparse.Namespace) -> Scenario:
         value = getattr(arguments, option)
         if value is not None:
             run[key] = value
-    document = {**document, "bridge": bridge, "train": train, "run": run}
+    return {**document, "bridge": bridge, "train": train, "run": run}, notes
+
+
+def scenario_from_arguments(arguments: argparse.Namespace) -> Scenario:
+    """The scenario file (if any) with the command-line options applied on top.
+
+    See :func:`scenario_document` for how ``--bridge`` and ``--train`` merge with the file;
+    ``--vehicles K`` keeps the first K vehicles of any train.
+    """
+    document, _notes = scenario_document(arguments)
     scenario = scenario_from_document(document)
-    if keep is not None:
+    keep = arguments.vehicles
+    if keep is not None and "preset" not in document["train"]:
         initial = replace(scenario.initial, vehicles=scenario.initial.vehicles[:keep])
-        scenario = replace(scenario, train=scenario.train.leading(keep), initial=initial)
+        try:
+            train = scenario.train.leading(keep)
+        except InputError as error:
+            raise InputError("--vehicles", keep, error.allowed) from None
+        scenario = replace(scenario, train=train, initial=initial)
     return scenario
+
+
+def default_notes(arguments: argparse.Namespace) -> list[str]:
+    """The notes of :func:`scenario_document`: which defaults ``railbridge run`` used."""
+    return scenario_document(arguments)[1]
+
+
+def print_default_notes(arguments: argparse.Namespace) -> None:
+    """Print each default note on stderr as ``railbridge: note: ...`` (one line each)."""
+    for note in default_notes(arguments):
+        print(f"railbridge: note: {note}", file=sys.stderr)
 
 
 def _progress(fraction: float) -> None:

@@ -8,7 +8,7 @@ from typing import Any
 from railbridge.errors import InputError
 from railbridge.io.units import to_si
 from railbridge.model.span import Span
-from railbridge.model.train import Train
+from railbridge.model.train import MAX_VEHICLES, Train
 from railbridge.model.vehicle import Vehicle
 
 #: Fields of a vehicle table and their dimensions.
@@ -117,6 +117,14 @@ def vehicle_from_table(table: Mapping[str, Any], where: str) -> Vehicle:
     name = str(table.get("name", where))
     try:
         if "axle_offsets" in table:
+            spacing = [key for key in ("truck_half_spacing", "axle_half_spacing") if key in table]
+            if spacing:
+                raise InputError(
+                    _path(where, spacing[0]),
+                    table[spacing[0]],
+                    "nothing beside axle_offsets (give axle_offsets, or truck_half_spacing "
+                    "and axle_half_spacing, not both)",
+                )
             offsets = table["axle_offsets"]
             if not isinstance(offsets, list):
                 raise InputError(_path(where, "axle_offsets"), offsets, "a list of lengths")
@@ -160,8 +168,13 @@ def train_from_table(table: Mapping[str, Any], where: str = "train") -> Train:
         here = f"{where}.vehicles[{index}]"
         vehicle = vehicle_from_table(entry, here)
         count = entry.get("count", 1)
-        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-            raise InputError(f"{here}.count", count, "a whole number of at least 1")
+        room = MAX_VEHICLES - len(vehicles)
+        if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= room:
+            raise InputError(
+                f"{here}.count",
+                count,
+                f"a whole number from 1 to {room} (a train has at most {MAX_VEHICLES} vehicles)",
+            )
         gap = None
         if "gap" in entry:
             gap = to_si(f"{here}.gap", entry["gap"], "length")

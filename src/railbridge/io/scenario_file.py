@@ -40,7 +40,7 @@ from railbridge.model.scenario import (
     VehicleState,
 )
 from railbridge.model.train import Train
-from railbridge.presets import span_table, train_table
+from railbridge.presets import preset_gravity, span_table, train_table
 
 SECTIONS = {"bridge", "train", "run", "initial", "rail_profile"}
 RUN_FIELDS = {
@@ -65,24 +65,70 @@ STATE_FIELDS = {
 }
 
 
+#: Deepest nesting of tables and lists in a scenario file (the format needs 3:
+#: ``initial.vehicles[0].bounce``).
+MAX_NESTING = 8
+
+
+def _depth(value: Any) -> int:
+    """How deeply tables and lists nest in ``value`` (without recursion)."""
+    deepest = 0
+    pending: list[tuple[Any, int]] = [(value, 0)]
+    while pending:
+        item, depth = pending.pop()
+        if isinstance(item, dict | list):
+            deepest = max(deepest, depth + 1)
+            if deepest > MAX_NESTING:
+                break
+            children = item.values() if isinstance(item, dict) else item
+            pending.extend((child, depth + 1) for child in children)
+    return deepest
+
+
 def read_scenario_file(path: str | Path) -> dict[str, Any]:
-    """The parsed TOML document of a scenario file."""
+    """The parsed TOML document of a scenario file.
+
+    The file must be UTF-8 (a byte-order mark is allowed) and valid TOML with tables and
+    lists nested at most :data:`MAX_NESTING` deep; anything else is one :class:`InputError`.
+    """
     file = Path(path)
     try:
-        text = file.read_text(encoding="utf-8")
+        data = file.read_bytes()
     except OSError as error:
         raise InputError("scenario", str(file), f"a readable file ({error.strerror})") from None
     try:
-        return tomllib.loads(text)
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise InputError(
+            "scenario",
+            str(file),
+            f"a UTF-8 text file (byte 0x{data[error.start]:02x} at offset {error.start} "
+            "is not UTF-8; save the file as UTF-8)",
+        ) from None
+    nesting = f"tables and lists nested at most {MAX_NESTING} deep"
+    try:
+        document = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise InputError("scenario", str(file), f"valid TOML ({error})") from None
+    except RecursionError:
+        raise InputError("scenario", str(file), nesting) from None
+    if _depth(document) > MAX_NESTING:
+        raise InputError("scenario", str(file), nesting)
+    return document
 
 
-def _section(document: Mapping[str, Any], name: str) -> dict[str, Any]:
+def section(document: Mapping[str, Any], name: str) -> dict[str, Any]:
+    """A copy of the table ``name`` of a scenario document (empty if absent).
+
+    A value that is not a table (``bridge = "x"``) is an :class:`InputError` naming it.
+    """
     value = document.get(name, {})
     if not isinstance(value, dict):
-        raise InputError(name, value, "a table")
+        raise InputError(name, value, f"a [{name}] table")
     return dict(value)
+
+
+_section = section
 
 
 def _number(field: str, value: Any) -> float:
@@ -132,13 +178,19 @@ def _span(document: Mapping[str, Any]) -> Any:
         return _single_beam(section)
     if "type" in section:
         raise InputError("bridge.type", section["type"], "'single-beam' or nothing (two chords)")
+    if "variants" in section:
+        raise InputError(
+            "bridge.variants",
+            section["variants"],
+            "nothing: variants belong to preset files; name one as the preset "
+            "(see `railbridge presets`)",
+        )
     table: dict[str, Any] = {}
     if "preset" in section:
         preset = section.pop("preset")
         if not isinstance(preset, str):
             raise InputError("bridge.preset", preset, "a preset name")
         table = span_table(preset)
-        table.pop("variants", None)
     table.update(section)
     if not table:
         raise InputError("bridge", "(missing)", "a [bridge] table with a preset or span fields")
@@ -262,6 +314,35 @@ def _rail_profile(document: Mapping[str, Any]) -> RailProfile:
         raise error.within("rail_profile") from None
 
 
+def scenario_gravity(document: Mapping[str, Any]) -> float:
+    """``g`` of a scenario document: ``run.gravity`` if given, else the g its presets state.
+
+    The thesis's presets state the thesis's 386.4 in/s^2, so that a run of them is the
+    Chapter 4 model exactly; a scenario whose bridge and train presets state none runs with
+    standard gravity, and one whose presets state two different values must give
+    ``run.gravity``.
+    """
+    run = _section(document, "run")
+    if "gravity" in run:
+        return to_si("run.gravity", run["gravity"], "acceleration")
+    stated: dict[str, float] = {}
+    for kind in ("bridge", "train"):
+        name = _section(document, kind).get("preset")
+        text = preset_gravity(name, kind) if isinstance(name, str) else ""
+        if text:
+            stated[f"{kind}.preset"] = to_si(f"{kind} preset {name}.gravity", text, "acceleration")
+    values = set(stated.values())
+    if len(values) > 1:
+        raise InputError(
+            "run.gravity",
+            "(missing)",
+            "a value, since the presets state different g ("
+            + ", ".join(f"{key}: {value:.6g} m/s^2" for key, value in stated.items())
+            + ")",
+        )
+    return values.pop() if values else STANDARD_GRAVITY
+
+
 def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
     """Build a :class:`Scenario` from a parsed scenario document."""
     if not isinstance(document, Mapping):
@@ -271,11 +352,7 @@ def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
             raise InputError(key, document[key], f"one of the sections {sorted(SECTIONS)}")
     span = _span(document)
     run = _section(document, "run")
-    gravity = (
-        to_si("run.gravity", run["gravity"], "acceleration")
-        if "gravity" in run
-        else (STANDARD_GRAVITY)
-    )
+    gravity = scenario_gravity(document)
     train = _train(document, gravity)
     for key in run:
         if key not in RUN_FIELDS:
@@ -293,11 +370,6 @@ def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
         integrator = Integrator(**spec)
     except InputError as error:
         raise error.within("run") from None
-    gravity = (
-        to_si("run.gravity", run["gravity"], "acceleration")
-        if "gravity" in run
-        else (STANDARD_GRAVITY)
-    )
     run_out = _number("run.run_out", run["run_out"]) if "run_out" in run else 0.5
 
     initial_section = _section(document, "initial")

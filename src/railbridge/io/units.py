@@ -101,7 +101,7 @@ _TOKEN = re.compile(
 )
 
 
-class _Refused(Exception):
+class _GrammarError(Exception):
     """A quantity string outside the grammar; ``reason`` says where, in a few words."""
 
     def __init__(self, reason: str) -> None:
@@ -119,8 +119,8 @@ def _tokens(text: str) -> list[tuple[str, str]]:
         if match is None or match.end() == position:
             rest = stripped[position:].lstrip()
             if rest[:1] == ",":
-                raise _Refused("a decimal point, not a comma")
-            raise _Refused(f"found {rest[:1]!r}")
+                raise _GrammarError("a decimal point, not a comma")
+            raise _GrammarError(f"found {rest[:1]!r}")
         kind = match.lastgroup
         assert kind is not None
         tokens.append((kind, match.group(kind)))
@@ -155,7 +155,7 @@ class _Parser:
             self.take()
             terms.append(self.term())
         if self.peek()[0] != "end":
-            raise _Refused(f"nothing after the unit (found {self.peek()[1]!r})")
+            raise _GrammarError(f"nothing after the unit (found {self.peek()[1]!r})")
         return terms
 
     def term(self) -> tuple[float, str, float, str]:
@@ -165,19 +165,19 @@ class _Parser:
             self.take()
             divisor, divisor_unit = self.quantity()
             if self.take() != ("operator", ")"):
-                raise _Refused("a ')' after the divisor")
+                raise _GrammarError("a ')' after the divisor")
             return number, unit, divisor, divisor_unit
         return number, unit, 1.0, ""
 
     def quantity(self) -> tuple[float, str]:
         kind, text = self.take()
         if kind != "number":
-            raise _Refused("a number first" if kind == "name" else "a number and a unit")
+            raise _GrammarError("a number first" if kind == "name" else "a number and a unit")
         number = float(text)
         if not math.isfinite(number):
-            raise _Refused("a finite number")
+            raise _GrammarError("a finite number")
         if self.peek()[0] == "power":
-            raise _Refused("a plain number, not an expression")
+            raise _GrammarError("a plain number, not an expression")
         start = self.index
         if self.peek()[0] == "name" or self.peek() == ("operator", "("):
             self.unit(0)
@@ -196,25 +196,25 @@ class _Parser:
         kind, text = self.take()
         if kind == "operator" and text == "(":
             if depth >= MAX_DEPTH:
-                raise _Refused(f"at most {MAX_DEPTH} levels of parentheses")
+                raise _GrammarError(f"at most {MAX_DEPTH} levels of parentheses")
             self.unit(depth + 1)
             if self.take() != ("operator", ")"):
-                raise _Refused("a ')' to close the unit")
+                raise _GrammarError("a ')' to close the unit")
         elif kind != "name":
-            raise _Refused("a unit name" if kind != "number" else "one number, then a unit")
+            raise _GrammarError("a unit name" if kind != "number" else "one number, then a unit")
         if self.peek()[0] == "power":
             self.take()
             kind, text = self.take()
             if kind != "number" or not re.fullmatch(r"[+-]?\d+", text):
-                raise _Refused("a whole-number exponent")
+                raise _GrammarError("a whole-number exponent")
             if abs(int(text)) > MAX_EXPONENT:
-                raise _Refused(f"an exponent of at most {MAX_EXPONENT}")
+                raise _GrammarError(f"an exponent of at most {MAX_EXPONENT}")
 
 
 def _quantity(text: str) -> Any:
-    """The pint quantity of ``text`` if it follows the grammar, else :class:`_Refused`."""
+    """The pint quantity of ``text`` if it follows the grammar, else :class:`_GrammarError`."""
     if len(text) > MAX_LENGTH:
-        raise _Refused(f"at most {MAX_LENGTH} characters")
+        raise _GrammarError(f"at most {MAX_LENGTH} characters")
     terms = _Parser(_tokens(text)).sum()
     ureg = registry()
     total: Any = None
@@ -227,11 +227,11 @@ def _quantity(text: str) -> Any:
                 )
             total = value if total is None else total + value
         except pint.errors.DimensionalityError:
-            raise _Refused("terms of one dimension") from None
+            raise _GrammarError("terms of one dimension") from None
         except ZeroDivisionError:
-            raise _Refused("a divisor other than zero") from None
+            raise _GrammarError("a divisor other than zero") from None
         except Exception:  # pint raises several kinds of errors for unknown names
-            raise _Refused(f"units pint knows ({unit or divisor_unit!r} is not one)") from None
+            raise _GrammarError(f"units pint knows ({unit or divisor_unit!r} is not one)") from None
     return total
 
 
@@ -246,7 +246,7 @@ def quantity_text(field: str, value: Any, allowed: str) -> Any:
         raise InputError(field, value, allowed)
     try:
         return _quantity(value)
-    except _Refused as refused:
+    except _GrammarError as refused:
         raise InputError(field, value, f"{allowed} ({refused.reason})") from None
 
 

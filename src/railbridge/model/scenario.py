@@ -19,6 +19,9 @@ Method = Literal["newmark", "houbolt", "wilson"]
 THESIS_GRAVITY = 386.4 * 0.0254
 #: Standard gravity, in m/s².
 STANDARD_GRAVITY = 9.80665
+#: Highest train speed accepted (m/s): 576 km/h (358 mph), just above the fastest any wheeled
+#: train has run (574.8 km/h, 2007). Faster is a unit slip (``5000 mph``), not a train.
+MAX_SPEED = 160.0
 
 
 @dataclass(frozen=True)
@@ -143,7 +146,12 @@ class Scenario:
             raise InputError("span", self.span, "a Span")
         if not isinstance(self.train, Train):
             raise InputError("train", self.train, "a Train")
-        positive("speed", self.speed)
+        if positive("speed", self.speed) > MAX_SPEED:
+            raise InputError(
+                "speed",
+                self.speed,
+                f"at most {MAX_SPEED:g} m/s (576 km/h, 358 mph: faster than any train has run)",
+            )
         positive("time_step", self.time_step)
         positive("gravity", self.gravity)
         non_negative("run_out", self.run_out)

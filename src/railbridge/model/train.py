@@ -11,6 +11,9 @@ from railbridge.errors import InputError
 from railbridge.model._checks import non_negative
 from railbridge.model.vehicle import Vehicle
 
+#: Most vehicles in one train: more than the longest trains run (about 700 cars, 7 km).
+MAX_VEHICLES = 1000
+
 
 @dataclass(frozen=True)
 class Train:
@@ -34,8 +37,10 @@ class Train:
     def __post_init__(self) -> None:
         vehicles = tuple(self.vehicles)
         gaps = tuple(float(g) for g in self.gaps)
-        if len(vehicles) == 0:
-            raise InputError("vehicles", vehicles, "at least one vehicle")
+        if not 1 <= len(vehicles) <= MAX_VEHICLES:
+            raise InputError(
+                "vehicles", f"{len(vehicles)} vehicles", f"1 to {MAX_VEHICLES} vehicles"
+            )
         for index, vehicle in enumerate(vehicles):
             if not isinstance(vehicle, Vehicle):
                 raise InputError(f"vehicles[{index}]", vehicle, "a Vehicle")

@@ -19,6 +19,12 @@ from railbridge.model._checks import finite, non_negative, positive
 #: Names of a vehicle's degrees of freedom, in the order used by the solver.
 VEHICLE_DOFS: tuple[str, str, str] = ("bounce", "pitch", "roll")
 
+#: Allowed range of ``M_b / (wheels × M_s)`` for a body on springs. The body is what the
+#: springs carry, so its mass is about the sum of the sprung masses its wheels put on the rail
+#: (the thesis's vehicles, Table 4.2: 1.08 to 1.30). Far outside, the body's bounce frequency
+#: and the wheel loads describe two different vehicles (a 1 lb body on 34,000 lb wheels).
+BODY_TO_SPRUNG_MASS = (0.5, 2.0)
+
 
 def series_stiffness(primary: float, secondary: float) -> float:
     """Equivalent stiffness of the primary and secondary springs acting in series (Eq. 4.1).
@@ -96,6 +102,25 @@ class Vehicle:
                     "axle positions listed from front to rear, strictly decreasing",
                 )
         object.__setattr__(self, "axle_offsets", tuple(float(x) for x in offsets))
+        if self.wheel_stiffness > 0.0 or self.wheel_damping > 0.0:
+            self._check_body_carried()
+
+    def _check_body_carried(self) -> None:
+        """The body's mass against the sprung masses of its wheels (BODY_TO_SPRUNG_MASS).
+
+        Only for a body on springs: a moving force (no spring, no damper) has a nominal body
+        that nothing couples to the span.
+        """
+        low, high = BODY_TO_SPRUNG_MASS
+        carried = self.wheel_count * self.sprung_mass_per_wheel
+        if not low * carried <= self.body_mass <= high * carried:
+            raise InputError(
+                "body_mass",
+                self.body_mass,
+                f"{low:g} to {high:g} times the sprung mass its {self.wheel_count} wheels carry "
+                f"({self.wheel_count} x sprung_mass_per_wheel = {carried:.6g} kg), "
+                f"i.e. {low * carried:.6g} to {high * carried:.6g} kg",
+            )
 
     @classmethod
     def four_axle(

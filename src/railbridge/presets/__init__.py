@@ -3,6 +3,10 @@
 ``list_presets()`` names them; ``load_train(name)`` and ``load_span(name)`` build them. Each
 file may define named *variants*: other readings of the same source (for example the values
 printed in a table where they differ from the program's data cards).
+
+A preset may state the ``gravity`` its values were computed with (the thesis's presets:
+``386.4 in/s^2``, the g of its program). Scenario files that use the preset run with that g
+unless they give ``run.gravity`` (see :func:`preset_gravity`).
 """
 
 from __future__ import annotations
@@ -31,6 +35,8 @@ class Preset:
     description: str
     source: str
     table: dict[str, Any]
+    gravity: str = ""
+    """The ``g`` the preset's values were computed with, as written (``""``: none stated)."""
 
 
 def _apply(table: dict[str, Any], path: str, value: Any) -> None:
@@ -54,12 +60,14 @@ def _catalog() -> dict[str, Preset]:
         table = tomllib.loads(entry.read_text(encoding="utf-8"))
         kind: Kind = "train" if "vehicles" in table else "bridge"
         variants = table.pop("variants", [])
+        gravity = str(table.pop("gravity", ""))
         base = Preset(
             name=table["name"],
             kind=kind,
             description=table.get("description", ""),
             source=table.get("source", ""),
             table=table,
+            gravity=gravity,
         )
         presets[base.name] = base
         for variant in variants:
@@ -73,6 +81,7 @@ def _catalog() -> dict[str, Preset]:
                 description=variant.get("description", ""),
                 source=base.source,
                 table=varied,
+                gravity=gravity,
             )
     return presets
 
@@ -100,6 +109,12 @@ def load_span(name: str) -> Span:
     return span_from_table(table, where=f"bridge preset {name}")
 
 
+def preset_gravity(name: str, kind: Kind) -> str:
+    """The ``g`` that preset ``name`` states, as written (``""`` if none or no such preset)."""
+    preset = _catalog().get(name)
+    return preset.gravity if preset is not None and preset.kind == kind else ""
+
+
 def train_table(name: str) -> dict[str, Any]:
     """A copy of the raw table of train preset ``name`` (for scenario files that modify it)."""
     return copy.deepcopy(_find(name, "train").table)
@@ -115,6 +130,7 @@ __all__ = [
     "list_presets",
     "load_span",
     "load_train",
+    "preset_gravity",
     "span_table",
     "train_table",
 ]

@@ -30,6 +30,7 @@ from railbridge.model.scenario import Scenario
 from railbridge.post.guards import time_step_warnings
 from railbridge.post.midspan import midspan_segment_mask
 from railbridge.results.response import Response
+from railbridge.solve.budget import check_budget
 from railbridge.solve.integrators import Houbolt, NewmarkBeta, State, StepRule, WilsonTheta
 
 Array = NDArray[np.float64]
@@ -172,6 +173,7 @@ def simulate(
     """
     if solver not in ("fast", "reference"):
         raise InputError("solver", solver, "'fast' or 'reference'")
+    check_budget(scenario, solver)  # before any allocation: one line if it cannot fit
     form = formulation_for(scenario)
     warnings = time_step_warnings(
         scenario,
