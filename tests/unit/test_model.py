@@ -9,7 +9,9 @@ import pytest
 
 from railbridge.assembly.wheels import wheel_table
 from railbridge.errors import InputError
-from railbridge.model import Train, Vehicle, series_stiffness
+from railbridge.model import Scenario, Span, Train, Vehicle, series_stiffness
+from railbridge.model.loads import moving_forces, sprung_mass
+from railbridge.model.train import MAX_VEHICLES
 
 INCH = 0.0254
 
@@ -92,3 +94,42 @@ def test_axles_must_run_front_to_rear() -> None:
             sprung_mass_per_wheel=1,
             unsprung_mass_per_wheel=1,
         )
+
+
+def test_speed_is_bounded(open_deck: Span, train2: Train) -> None:
+    # MAX_SPEED = 160 m/s, just above the wheeled-train record of 574.8 km/h (159.7 m/s).
+    Scenario(span=open_deck, train=train2, speed=159.7)
+    with pytest.raises(InputError) as raised:
+        Scenario(span=open_deck, train=train2, speed=5000 * 0.44704)  # "5000 mph"
+    assert raised.value.field == "speed" and "160 m/s" in str(raised.value)
+
+
+def test_body_mass_must_be_carried_by_its_wheels(train2: Train) -> None:
+    loco = train2.vehicles[0]
+    carried = loco.wheel_count * loco.sprung_mass_per_wheel
+    # The thesis's locomotive: 654.14 / (8 x 70.72) = 1.16, inside 0.5-2.
+    assert 0.5 < loco.body_mass / carried < 2.0
+    for factor in (0.5, 2.0):
+        replace(loco, body_mass=factor * carried)
+    for factor in (0.49, 2.01, 1e-5):  # 1e-5: a 1 lb body on 34,000 lb wheels
+        with pytest.raises(InputError) as raised:
+            replace(loco, body_mass=factor * carried)
+        assert raised.value.field == "body_mass" and "0.5 to 2 times" in str(raised.value)
+    # Without springs and dampers nothing couples the body: a moving force's 1 kg body is fine.
+    replace(loco, body_mass=1.0, wheel_stiffness=0.0, wheel_damping=0.0)
+
+
+def test_load_models_still_build() -> None:
+    # The verification cases' load models: moving forces (1 kg bodies, no springs) and a
+    # sprung mass whose two half-wheels carry exactly its mass.
+    forces = moving_forces([1e5, 1e5], [5.0], 9.81)
+    assert len(forces.vehicles) == 2
+    oscillator = sprung_mass(2e4, 3e6, 1e4).vehicles[0]
+    assert oscillator.body_mass == oscillator.wheel_count * oscillator.sprung_mass_per_wheel
+
+
+def test_train_size_is_bounded(train2: Train) -> None:
+    car = train2.vehicles[1]
+    Train(name="longest", vehicles=(car,) * MAX_VEHICLES, gaps=(1.0,) * (MAX_VEHICLES - 1))
+    with pytest.raises(InputError, match="1 to 1000 vehicles"):
+        Train(name="x", vehicles=(car,) * (MAX_VEHICLES + 1), gaps=(1.0,) * MAX_VEHICLES)

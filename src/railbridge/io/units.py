@@ -171,6 +171,8 @@ class _Parser:
 
     def quantity(self) -> tuple[float, str]:
         kind, text = self.take()
+        if kind == "name" and text.lower() in ("nan", "inf", "infinity"):
+            raise _GrammarError("a finite number")
         if kind != "number":
             raise _GrammarError("a number first" if kind == "name" else "a number and a unit")
         number = float(text)
