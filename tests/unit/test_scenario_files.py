@@ -48,7 +48,8 @@ def _header(path: Path) -> tuple[str, list[str]]:
     """
     lines = path.read_bytes().decode("utf-8", "replace").splitlines()
     expected = lines[0].removeprefix("# expect: ").strip()
-    arguments = shlex.split(lines[1].removeprefix("# args:")) if lines[1].startswith("# args:") else []
+    options = lines[1].removeprefix("# args:") if lines[1].startswith("# args:") else ""
+    arguments = shlex.split(options)
     return expected, arguments
 
 
@@ -165,7 +166,7 @@ def test_preset_tables_do_not_carry_gravity_as_a_field() -> None:
     assert preset_gravity("uppal1990-open-deck-s2", "bridge") == "386.4 in/s^2"
     assert preset_gravity("uppal1990-test-train-2-table-4.2", "train") == "386.4 in/s^2"
     assert preset_gravity("no-such-preset", "train") == ""
-    with pytest.raises(InputError, match="bridge.gravity"):
+    with pytest.raises(InputError, match=r"bridge\.gravity"):
         scenario_from_document({**PRESETS, "bridge": {**PRESETS["bridge"], "gravity": "1 m/s^2"}})
 
 
