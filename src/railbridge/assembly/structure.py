@@ -1,0 +1,536 @@
+"""A :class:`~railbridge.model.structure.Structure` as matrices: beam elements, joints, supports.
+
+Numbering. The nodes of both chords lie at the same positions: every span is divided into
+its number of equal elements. At every node a chord has one vertical displacement ``w``
+(shared by its stringer lines, which carry the same ties) and, for every line, a rotation
+``θ``; where a line is butted at a support it has two rotations there (the stringer ends
+left and right of the support), joined by a rotational spring if the joint has one. A rigid
+support removes ``w`` of its node; a spring adds its stiffness and dashpot to ``w``; a pile
+bent with a cap adds a cap degree of freedom per chord, on the piles' axial stiffness and
+tied to ``w`` by the bearing spring. Chord 1's degrees of freedom come first, then chord 2's,
+then the caps'.
+
+Sign conventions as everywhere in railbridge: deflection and loads downward positive,
+sagging moment positive (``M = -EI w''``), shear ``V = dM/dx``.
+
+Each line of a chord takes a share of a load on the chord equal to its share of the chord's
+``EI`` in that span, and the chord's mass and foundation are shared the same way; since the
+lines have equal deflections at every node, the choice only matters within an element and
+vanishes as elements shrink.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, TypeAlias
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse
+import scipy.sparse.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from railbridge.assembly import beam
+from railbridge.assembly.dofs import DofMap
+from railbridge.errors import InputError
+from railbridge.model.structure import Structure
+
+Array = NDArray[np.float64]
+IndexArray = NDArray[np.int_]
+Sparse: TypeAlias = Any  # a scipy.sparse CSR matrix (SciPy ships no type stubs)
+
+#: Quantities a section output can be, with the shape-function derivative each needs.
+QUANTITIES = {"deflection": 0, "slope": 1, "moment": 2, "shear": 3}
+
+
+@dataclass(frozen=True)
+class Numbering:
+    """Degree-of-freedom numbers of every node, line and cap (over all DOFs, fixed included).
+
+    Attributes
+    ----------
+    deflection:
+        ``(chords, nodes)``: the number of each node's ``w``.
+    rotation:
+        ``(chords, lines, nodes, 2)``: each line's rotation at each node just left and just
+        right of it (equal where the line is continuous); ``-1`` for a line a chord lacks.
+    cap:
+        ``(chords, supports)``: the cap's number, ``-1`` where a support has none.
+    fixed:
+        Numbers of the degrees of freedom a rigid support holds.
+    count:
+        All degrees of freedom, fixed ones included.
+    labels:
+        A label for each degree of freedom.
+    """
+
+    deflection: IndexArray
+    rotation: IndexArray
+    cap: IndexArray
+    fixed: IndexArray
+    count: int
+    labels: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """The elements of the structure (the same for both chords)."""
+
+    node_positions: Array
+    support_nodes: IndexArray
+    element_span: IndexArray
+    element_length: Array
+
+    @property
+    def element_start(self) -> Array:
+        """``x`` of every element's left node."""
+        return np.asarray(self.node_positions[:-1], dtype=float)
+
+
+def mesh_of(structure: Structure) -> Mesh:
+    """The nodes and elements of ``structure``."""
+    positions = [0.0]
+    spans: list[int] = []
+    lengths: list[float] = []
+    support_nodes = [0]
+    for index, (length, count) in enumerate(
+        zip(structure.spans, structure.elements_per_span, strict=True)
+    ):
+        start = positions[-1]
+        h = length / count
+        for k in range(1, count + 1):
+            positions.append(start + k * h)
+            spans.append(index)
+            lengths.append(h)
+        positions[-1] = start + length
+        support_nodes.append(len(positions) - 1)
+    return Mesh(
+        node_positions=np.asarray(positions),
+        support_nodes=np.asarray(support_nodes),
+        element_span=np.asarray(spans),
+        element_length=np.asarray(lengths),
+    )
+
+
+def number(structure: Structure, mesh: Mesh) -> Numbering:
+    """Number every degree of freedom (see the module docstring for the order)."""
+    nodes = mesh.node_positions.size
+    lines = max(len(chord.lines) for chord in structure.chords)
+    deflection = np.full((2, nodes), -1)
+    rotation = np.full((2, lines, nodes, 2), -1)
+    cap = np.full((2, len(structure.supports)), -1)
+    labels: list[str] = []
+    fixed: list[int] = []
+    support_at = {int(node): k for k, node in enumerate(mesh.support_nodes)}
+
+    def new(label: str) -> int:
+        labels.append(label)
+        return len(labels) - 1
+
+    for c, chord in enumerate(structure.chords):
+        for g, x in enumerate(mesh.node_positions):
+            where = f"chord{c + 1}@{x:.4f}"
+            deflection[c, g] = new(f"{where}/w")
+            support = support_at.get(g, -1)
+            if support >= 0 and structure.supports[support].kind == "rigid":
+                fixed.append(int(deflection[c, g]))
+            interior = 0 < support < len(structure.spans)
+            for line_index, line in enumerate(chord.lines):
+                tag = (
+                    f"{where}/line{line_index + 1}/theta"
+                    if len(chord.lines) > 1
+                    else (f"{where}/theta")
+                )
+                if interior and line.joints[support - 1].splits_rotation:
+                    rotation[c, line_index, g, 0] = new(f"{tag}-left")
+                    rotation[c, line_index, g, 1] = new(f"{tag}-right")
+                else:
+                    rotation[c, line_index, g, :] = new(tag)
+    for c in range(2):
+        for k, described in enumerate(structure.supports):
+            if described.has_cap:
+                cap[c, k] = new(f"cap{k}/chord{c + 1}")
+    return Numbering(
+        deflection=deflection,
+        rotation=rotation,
+        cap=cap,
+        fixed=np.asarray(sorted(fixed), dtype=int),
+        count=len(labels),
+        labels=tuple(labels),
+    )
+
+
+@dataclass(frozen=True)
+class StructureSystem:
+    """The constant matrices of a structure over its free degrees of freedom.
+
+    Attributes
+    ----------
+    structure:
+        The description it was built from.
+    dofs:
+        The map of the free degrees of freedom (blocks ``chord1``, ``chord2``, ``caps``).
+    stiffness, mass, damping:
+        ``K``, ``M``, ``C`` (sparse, free degrees of freedom); ``C = 2 ξ ω₁ M`` plus the
+        supports' dashpots.
+    mesh:
+        Nodes and elements.
+    numbering:
+        Numbers over all degrees of freedom, fixed ones included.
+    free_index:
+        For every number of :attr:`numbering`, its free index or ``-1`` where fixed.
+    element_dofs:
+        ``(chords, lines, elements, 4)``: free indices of ``(w_a, θ_a, w_b, θ_b)`` of every
+        line's element (``-1`` where fixed or where a chord has fewer lines).
+    line_share, line_rigidity:
+        ``(chords, lines, spans)``: each line's share of a load, and its ``EI``.
+    fixed_coupling:
+        ``K`` rows of the fixed degrees of freedom against the free ones: the reactions of
+        the rigid supports are ``fixed_coupling @ u`` less the loads applied there.
+    circular_frequency:
+        ``ω₁`` (rad/s), the lowest of the structure.
+    """
+
+    structure: Structure
+    dofs: DofMap
+    stiffness: Sparse
+    mass: Sparse
+    damping: Sparse
+    mesh: Mesh
+    numbering: Numbering
+    free_index: IndexArray
+    element_dofs: IndexArray
+    line_share: Array
+    line_rigidity: Array
+    fixed_coupling: Sparse
+    circular_frequency: float
+
+    @property
+    def size(self) -> int:
+        """The number of free degrees of freedom."""
+        return self.dofs.size
+
+    def locate(self, positions: ArrayLike) -> tuple[IndexArray, Array, NDArray[np.bool_]]:
+        """The element and local coordinate ``ξ`` of every position, and which are on it.
+
+        A position on a node belongs to the element to its right (the last element for the
+        far end); positions off the structure get element 0 and ``on = False``.
+        """
+        x = np.asarray(positions, dtype=float)
+        nodes = self.mesh.node_positions
+        on = (x >= nodes[0]) & (x <= nodes[-1])
+        element = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, nodes.size - 2)
+        xi = (x - nodes[element]) / self.mesh.element_length[element]
+        return element, np.where(on, np.clip(xi, 0.0, 1.0), 0.0), on
+
+    def weights(
+        self,
+        positions: ArrayLike,
+        chord_shares: ArrayLike,
+        quantity: str = "deflection",
+    ) -> tuple[IndexArray, Array]:
+        """Free indices and weights of a quantity of the chords at ``positions``.
+
+        ``chord_shares`` is ``(points, 2)``: how much of each chord the output (or a load)
+        takes; for a wheel on rail ``ρ`` it is ``(1 - γ, γ)`` with ``γ = d_ρ/d`` (Eq. 4.14).
+        ``quantity`` is ``"deflection"`` (the contact point's ``w``, also the weights that
+        spread a load to the degrees of freedom), ``"slope"``, ``"moment"`` (``-Σ EI w''``
+        over the lines) or ``"shear"``. Returns ``(points, 2 × lines × 4)`` indices (0 where
+        unused) and weights (0 there); a position off the structure has all weights 0.
+        """
+        if quantity not in QUANTITIES:
+            raise InputError("quantity", quantity, f"one of {', '.join(QUANTITIES)}")
+        derivative = QUANTITIES[quantity]
+        element, xi, on = self.locate(positions)
+        shares = np.asarray(chord_shares, dtype=float).reshape(-1, 2)
+        h = self.mesh.element_length[element]
+        span = self.mesh.element_span[element]
+        shapes = beam.shape_functions(xi, h, derivative).reshape(xi.size, 4)
+        dofs = self.element_dofs[:, :, element, :]  # (chords, lines, points, 4)
+        if quantity in ("deflection", "slope"):
+            factor = self.line_share[:, :, span]
+        else:  # M = -sum of EI w'', and V = dM/dx
+            factor = -self.line_rigidity[:, :, span]
+        chords, lines = dofs.shape[:2]
+        weight = (
+            shares.T[:, None, :, None] * factor[:, :, :, None] * shapes[None, None, :, :]
+        )  # (chords, lines, points, 4)
+        weight = np.where((dofs >= 0) & on[None, None, :, None], weight, 0.0)
+        index = np.where(dofs >= 0, dofs, 0)
+        order = (2, 0, 1, 3)
+        return (
+            index.transpose(order).reshape(xi.size, chords * lines * 4),
+            weight.transpose(order).reshape(xi.size, chords * lines * 4),
+        )
+
+    def load_vector(
+        self, positions: ArrayLike, chord_shares: ArrayLike, forces: ArrayLike
+    ) -> Array:
+        """The free load vector of point forces (N, downward) at ``positions``."""
+        index, weight = self.weights(positions, chord_shares)
+        load = np.zeros(self.size)
+        np.add.at(load, index, weight * np.asarray(forces, dtype=float).reshape(-1, 1))
+        return load
+
+
+def rail_shares(structure: Structure, rails: ArrayLike) -> Array:
+    """``(wheels, 2)``: chord 1 and chord 2 shares ``(1 - γ, γ)`` of a load on each rail."""
+    gamma = np.where(
+        np.asarray(rails) == 1, structure.chord_share(1), structure.chord_share(2)
+    ).astype(float)
+    return np.stack([1.0 - gamma, gamma], axis=-1)
+
+
+def _assemble(structure: Structure, mesh: Mesh, numbering: Numbering) -> tuple[Sparse, ...]:
+    """``K``, ``M`` and the supports' ``C`` over all degrees of freedom (dense, COO-built)."""
+    n = numbering.count
+    rows: dict[str, list[IndexArray]] = {"K": [], "M": [], "C": []}
+    cols: dict[str, list[IndexArray]] = {"K": [], "M": [], "C": []}
+    vals: dict[str, list[Array]] = {"K": [], "M": [], "C": []}
+
+    def add(which: str, dofs: list[int] | IndexArray, block: Array) -> None:
+        index = np.asarray(dofs)
+        rows[which].append(np.repeat(index, index.size))
+        cols[which].append(np.tile(index, index.size))
+        vals[which].append(np.asarray(block, dtype=float).ravel())
+
+    support_at = {int(node): k for k, node in enumerate(mesh.support_nodes)}
+    for c, chord in enumerate(structure.chords):
+        shares = [chord.line_shares(span) for span in range(len(structure.spans))]
+        for e, (span, h) in enumerate(zip(mesh.element_span, mesh.element_length, strict=True)):
+            for line_index, line in enumerate(chord.lines):
+                dofs = [
+                    numbering.deflection[c, e],
+                    numbering.rotation[c, line_index, e, 1],
+                    numbering.deflection[c, e + 1],
+                    numbering.rotation[c, line_index, e + 1, 0],
+                ]
+                share = shares[span][line_index]
+                add("K", dofs, beam.stiffness(line.flexural_rigidity[span], h))
+                foundation = chord.foundation(span)
+                if foundation > 0.0:
+                    add("K", dofs, share * beam.foundation_stiffness(foundation, h))
+                if structure.mass_model == "consistent":
+                    add("M", dofs, share * beam.consistent_mass(chord.mass_per_length[span], h))
+                elif line_index == 0:
+                    add("M", dofs, beam.lumped_mass(chord.mass_per_length[span], h))
+        for g, support in support_at.items():
+            if 0 < support < len(structure.spans):
+                for line_index, line in enumerate(chord.lines):
+                    joint = line.joints[support - 1]
+                    if joint.kind == "spring":
+                        pair = numbering.rotation[c, line_index, g]
+                        k = joint.rotational_stiffness
+                        add("K", pair, k * np.array([[1.0, -1.0], [-1.0, 1.0]]))
+            described = structure.supports[support]
+            w = int(numbering.deflection[c, g])
+            if described.kind == "spring" or (
+                described.kind == "pile-bent" and not described.has_cap
+            ):
+                add("K", [w], np.array([[described.stiffness]]))
+                if described.damping > 0.0:
+                    add("C", [w], np.array([[described.damping]]))
+            elif described.has_cap:
+                cap = int(numbering.cap[c, support])
+                bearing = described.bearing_stiffness
+                if math.isinf(bearing):
+                    raise InputError(
+                        f"supports[{support}].bearing_stiffness",
+                        bearing,
+                        "a finite seat stiffness when the cap has mass (or cap_mass = 0)",
+                    )
+                add("K", [w, cap], bearing * np.array([[1.0, -1.0], [-1.0, 1.0]]))
+                add("K", [cap], np.array([[described.stiffness]]))
+                add("M", [cap], np.array([[described.cap_mass]]))
+                if described.damping > 0.0:
+                    add("C", [cap], np.array([[described.damping]]))
+    out: list[Sparse] = []
+    for which in ("K", "M", "C"):
+        if rows[which]:
+            matrix = scipy.sparse.coo_matrix(
+                (
+                    np.concatenate(vals[which]),
+                    (np.concatenate(rows[which]), np.concatenate(cols[which])),
+                ),
+                shape=(n, n),
+            ).tocsr()
+        else:
+            matrix = scipy.sparse.csr_matrix((n, n))
+        out.append(matrix)
+    return tuple(out)
+
+
+#: Above this many degrees of freedom the eigenproblem is solved sparse (ARPACK).
+DENSE_EIGEN_LIMIT = 400
+
+
+def lowest_circular_frequencies(stiffness: Sparse, mass: Sparse, count: int) -> tuple[Array, Array]:
+    """The ``count`` lowest ``ω`` (rad/s) and mass-normalised mode shapes of ``K φ = ω² M φ``.
+
+    Small systems: degrees of freedom without mass (the rotations of a lumped model, a
+    massless cap) are condensed out statically (exact for them: they carry no inertia), then
+    the dense symmetric-definite problem is solved (LAPACK through SciPy). Large systems:
+    ARPACK in shift-invert mode about ``σ = 0`` (Lehoucq, Sorensen and Yang, *ARPACK Users'
+    Guide*, 1998, Sec. 3.2.5), which allows a singular ``M``.
+    """
+    size = stiffness.shape[0]
+    count = min(count, size - 1)
+    if size > DENSE_EIGEN_LIMIT:
+        values, vectors = scipy.sparse.linalg.eigsh(
+            stiffness.tocsc(), k=count, M=mass.tocsc(), sigma=0.0, which="LM"
+        )
+        order = np.argsort(values)
+        return np.sqrt(np.maximum(values[order], 0.0)), np.asarray(vectors[:, order])
+    k = stiffness.toarray()
+    m = mass.toarray()
+    massive = np.flatnonzero(np.abs(m).sum(axis=1) > 0.0)
+    massless = np.setdiff1d(np.arange(size), massive)
+    if massless.size:
+        kzz = k[np.ix_(massless, massless)]
+        kzm = k[np.ix_(massless, massive)]
+        transfer = -scipy.linalg.solve(kzz, kzm, assume_a="sym")
+        condensed = k[np.ix_(massive, massive)] + kzm.T @ transfer
+    else:
+        transfer = np.zeros((0, massive.size))
+        condensed = k
+    upper = min(count, massive.size) - 1
+    values, vectors = scipy.linalg.eigh(
+        condensed, m[np.ix_(massive, massive)], subset_by_index=(0, upper)
+    )
+    shapes = np.zeros((size, values.size))
+    shapes[massive] = vectors
+    if massless.size:
+        shapes[massless] = transfer @ vectors
+    return np.sqrt(np.maximum(values, 0.0)), shapes
+
+
+def check_not_mechanism(structure: Structure, stiffness: Sparse) -> None:
+    """Refuse, in one line, a structure whose stiffness matrix is singular (a mechanism)."""
+    try:
+        factor = scipy.sparse.linalg.splu(stiffness.tocsc())
+    except RuntimeError:
+        singular = True
+    else:
+        pivots = np.abs(factor.U.diagonal())
+        singular = bool(pivots.min() <= 1e-12 * pivots.max())
+    if singular:
+        raise InputError(
+            f"structure {structure.name!r}",
+            "a mechanism",
+            "supports, joints or a foundation that carry every span (a span with a hinge or "
+            "a free end at both ends cannot carry load)",
+        )
+
+
+def build_structure(structure: Structure) -> StructureSystem:
+    """Assemble ``structure``'s constant matrices (see the module docstring)."""
+    mesh = mesh_of(structure)
+    numbering = number(structure, mesh)
+    k_all, m_all, c_all = _assemble(structure, mesh, numbering)
+    free = np.setdiff1d(np.arange(numbering.count), numbering.fixed)
+    free_index = np.full(numbering.count, -1)
+    free_index[free] = np.arange(free.size)
+    stiffness = k_all[free][:, free].tocsr()
+    mass = m_all[free][:, free].tocsr()
+    check_not_mechanism(structure, stiffness)
+    omega = float(lowest_circular_frequencies(stiffness, mass, 1)[0][0])
+    damping = (c_all[free][:, free] + 2.0 * structure.damping_ratio * omega * mass).tocsr()
+
+    chords = 2
+    lines = numbering.rotation.shape[1]
+    elements = mesh.element_span.size
+    element_dofs = np.full((chords, lines, elements, 4), -1)
+    line_share = np.zeros((chords, lines, len(structure.spans)))
+    line_rigidity = np.zeros_like(line_share)
+    for c, chord in enumerate(structure.chords):
+        for line_index, line in enumerate(chord.lines):
+            e = np.arange(elements)
+            numbers = np.stack(
+                [
+                    numbering.deflection[c, e],
+                    numbering.rotation[c, line_index, e, 1],
+                    numbering.deflection[c, e + 1],
+                    numbering.rotation[c, line_index, e + 1, 0],
+                ],
+                axis=1,
+            )
+            element_dofs[c, line_index] = free_index[numbers]
+            for span in range(len(structure.spans)):
+                line_share[c, line_index, span] = chord.line_shares(span)[line_index]
+                line_rigidity[c, line_index, span] = line.flexural_rigidity[span]
+
+    labels = [numbering.labels[index] for index in free]
+    dofs = DofMap.of(
+        [
+            (name, [label for label in labels if label.startswith(prefix)])
+            for name, prefix in (("chord1", "chord1@"), ("chord2", "chord2@"), ("caps", "cap"))
+        ]
+    )
+    if dofs.labels != tuple(labels):
+        raise AssertionError("the degree-of-freedom blocks must follow the numbering order")
+    return StructureSystem(
+        structure=structure,
+        dofs=dofs,
+        stiffness=stiffness,
+        mass=mass,
+        damping=damping,
+        mesh=mesh,
+        numbering=numbering,
+        free_index=free_index,
+        element_dofs=element_dofs,
+        line_share=line_share,
+        line_rigidity=line_rigidity,
+        fixed_coupling=k_all[numbering.fixed][:, free].tocsr(),
+        circular_frequency=omega,
+    )
+
+
+def static_displacement(system: StructureSystem, load: Array) -> Array:
+    """``u = K⁻¹ f`` over the free degrees of freedom."""
+    solution = scipy.sparse.linalg.spsolve(system.stiffness.tocsc(), load)
+    return np.asarray(solution, dtype=np.float64)
+
+
+def influence_line(
+    system: StructureSystem,
+    section: float,
+    quantity: str,
+    positions: ArrayLike,
+    rail: int = 1,
+    chord: int | None = None,
+) -> Array:
+    """The value of ``quantity`` at ``section`` for a unit load at each of ``positions``.
+
+    ``chord`` 1 or 2 takes that chord's quantity; ``None`` the sum of both. By Maxwell–Betti
+    reciprocity the whole line takes one solve: with ``r`` the output's weights,
+    ``q(x) = N(x)ᵀ K⁻¹ r``.
+    """
+    shares = (
+        np.array([[1.0, 0.0]])
+        if chord == 1
+        else (np.array([[0.0, 1.0]]) if chord == 2 else np.array([[1.0, 1.0]]))
+    )
+    index, weight = system.weights([section], shares, quantity)
+    output = np.zeros(system.size)
+    np.add.at(output, index[0], weight[0])
+    adjoint = static_displacement(system, output)
+    x = np.asarray(positions, dtype=float)
+    rails = np.full(x.shape, rail)
+    load_index, load_weight = system.weights(x, rail_shares(system.structure, rails))
+    return np.asarray(np.sum(load_weight * adjoint[load_index], axis=1), dtype=float)
+
+
+def support_reactions(
+    system: StructureSystem, displacement: Array, load_at_fixed: Array | None = None
+) -> Array:
+    """Reactions (N, upward positive) of the rigid supports, in the order of ``numbering.fixed``.
+
+    ``load_at_fixed``: loads applied directly on the fixed degrees of freedom (a wheel right
+    over a rigid support), which go straight into the reaction.
+    """
+    reaction = np.asarray(system.fixed_coupling @ displacement, dtype=float)
+    reaction = -reaction
+    if load_at_fixed is not None:
+        reaction = reaction + load_at_fixed
+    return reaction
