@@ -64,7 +64,7 @@ def structure(
 
 
 def deflection_under(system, x: float, force: float = P) -> float:  # type: ignore[no-untyped-def]
-    load = system.load_vector([x], [[1.0, 0.0]], [force])
+    load = system.load_vector([x], [1], [force])
     u = static_displacement(system, load)
     index, weight = system.weights([x], [[1.0, 0.0]])
     return float(np.sum(weight * u[index]))
@@ -86,7 +86,7 @@ def test_simple_span_midspan_load() -> None:
     assert deflection_under(system, length / 2) == pytest.approx(
         P * length**3 / (48 * EI), rel=EXACT
     )
-    load = system.load_vector([length / 2], [[1.0, 0.0]], [P])
+    load = system.load_vector([length / 2], [1], [P])
     reactions = support_reactions(system, static_displacement(system, load))
     np.testing.assert_allclose(reactions[:2], [P / 2, P / 2], rtol=EXACT)
 
@@ -102,7 +102,7 @@ def test_two_span_continuous_point_load() -> None:
     )
     moment = influence_line(system, length, "moment", [length / 2], chord=1)[0] * P
     assert moment == pytest.approx(-3 * P * length / 32, rel=EXACT)
-    load = system.load_vector([length / 2], [[1.0, 0.0]], [P])
+    load = system.load_vector([length / 2], [1], [P])
     reactions = support_reactions(system, static_displacement(system, load))
     np.testing.assert_allclose(
         reactions[:3], [13 * P / 32, 11 * P / 16, -3 * P / 32], rtol=EXACT, atol=EXACT * P
@@ -283,3 +283,66 @@ def test_bad_structures_are_one_line(changes: dict[str, object], message: str) -
     fields.update(changes)
     with pytest.raises(InputError, match=message):
         Structure(**fields)  # type: ignore[arg-type]
+
+
+RAIL_EI = 5.46e6  # N m^2: 115 RE rail, I = 65.6 in^4, E = 200 GPa
+RAIL_MASS = 100.0  # kg/m, rail with its share of ties (assumed)
+
+
+def with_track(deck: float, approach: float, length: float, chord_ei: float = EI) -> Structure:
+    from railbridge.model.structure import Rail, Track
+
+    line = StringerLine((chord_ei,), ())
+    chord = Chord((line,), (MASS,))
+    track = Track(
+        Rail(RAIL_EI, RAIL_MASS), deck, (approach, approach), (30.0, 30.0), element_length=0.1
+    )
+    return Structure(
+        "with track", (length,), (RIGID, RIGID), (chord, chord), 1.524, (0.0, 1.524),
+        elements_per_span=(max(1, round(length / 0.1)),), track=track,
+    )  # fmt: skip
+
+
+def rail_deflection(system, x: float, rail: int = 1) -> float:  # type: ignore[no-untyped-def]
+    load = system.load_vector([x], [rail], [P])
+    u = static_displacement(system, load)
+    index, weight = system.wheel_weights([x], [rail])
+    return float(np.sum(weight[0] * u[index[0]]))
+
+
+def test_track_on_an_approach_matches_hetenyi() -> None:
+    # A rail on the approach's Winkler foundation, far (15 m, 10/β) from the bridge and the
+    # pinned far end: w = P β / 2k, β = (k / 4 EI)^(1/4) (Hetényi 1946, Art. 10), with Talbot's
+    # u of the ODB approach, 1124 psi (thesis Table 3.9). Elements of β h = 0.07: the
+    # Hermite error is ~1e-7; ends at e^(-10) ~ 5e-5 of the peak: tolerance 2e-4.
+    k = 1124.38 * 6894.757
+    beta = (k / (4 * RAIL_EI)) ** 0.25
+    system = build_structure(with_track(5e7, k, 4.0))
+    assert rail_deflection(system, -15.0) == pytest.approx(P * beta / (2 * k), rel=2e-4)
+
+
+def test_deck_on_rigid_chords_is_a_foundation() -> None:
+    # With chords a million times stiffer than the rail, the deck springs act on a rigid base:
+    # a deck stiffness equal to the approach modulus makes the rail an infinite beam on one
+    # uniform foundation, and Hetényi's w = P β / 2k holds at the middle of a 4 m span (the
+    # chords' deflection ~1e-6 of the rail's; tolerance 2e-4 as above). This checks the sign
+    # and pattern of the rail-chord coupling.
+    k = 1124.38 * 6894.757
+    beta = (k / (4 * RAIL_EI)) ** 0.25
+    system = build_structure(with_track(k, k, 4.0, chord_ei=1e6 * EI))
+    assert rail_deflection(system, 2.0) == pytest.approx(P * beta / (2 * k), rel=2e-4)
+
+
+def test_track_reciprocity() -> None:
+    # Maxwell–Betti: the deflection of rail 2 at B under a load on rail 1 at A equals that of
+    # rail 1 at A under the load on rail 2 at B, through deck, chords and approaches (K must
+    # be symmetric for this to hold); 1e-9 relative is round-off.
+    system = build_structure(with_track(2e8, 8e6, 4.0))
+    a, b = -1.3, 2.7
+
+    def deflection(load_x: float, load_rail: int, at: float, at_rail: int) -> float:
+        u = static_displacement(system, system.load_vector([load_x], [load_rail], [P]))
+        index, weight = system.wheel_weights([at], [at_rail])
+        return float(np.sum(weight[0] * u[index[0]]))
+
+    assert deflection(a, 1, b, 2) == pytest.approx(deflection(b, 2, a, 1), rel=1e-9)

@@ -22,6 +22,7 @@ vanishes as elements shrink.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, TypeAlias
 
@@ -57,8 +58,11 @@ class Numbering:
         right of it (equal where the line is continuous); ``-1`` for a line a chord lacks.
     cap:
         ``(chords, supports)``: the cap's number, ``-1`` where a support has none.
+    rail_deflection, rail_rotation:
+        ``(2, rail nodes)``: each rail's ``w`` and ``θ`` at its nodes (empty without a
+        track).
     fixed:
-        Numbers of the degrees of freedom a rigid support holds.
+        Numbers of the degrees of freedom a rigid support holds (and the rails' far ends).
     count:
         All degrees of freedom, fixed ones included.
     labels:
@@ -68,6 +72,8 @@ class Numbering:
     deflection: IndexArray
     rotation: IndexArray
     cap: IndexArray
+    rail_deflection: IndexArray
+    rail_rotation: IndexArray
     fixed: IndexArray
     count: int
     labels: tuple[str, ...]
@@ -81,6 +87,19 @@ class Mesh:
     support_nodes: IndexArray
     element_span: IndexArray
     element_length: Array
+    rail_nodes: Array
+    """Rail node positions (empty without a track): the left approach's, the bridge's (the
+    chords' nodes) and the right approach's."""
+
+    @property
+    def rail_element_length(self) -> Array:
+        """Lengths of the rail elements."""
+        return np.asarray(np.diff(self.rail_nodes), dtype=float)
+
+    @property
+    def left_rail_elements(self) -> int:
+        """How many rail elements lie on the left approach."""
+        return int(np.count_nonzero(self.rail_nodes < 0.0))
 
     @property
     def element_start(self) -> Array:
@@ -105,11 +124,26 @@ def mesh_of(structure: Structure) -> Mesh:
             lengths.append(h)
         positions[-1] = start + length
         support_nodes.append(len(positions) - 1)
+    rails = np.zeros(0)
+    track = structure.track
+    if track is not None:
+        left, right = track.approach_lengths
+        n_left = max(1, math.ceil(left / track.element_length))
+        n_right = max(1, math.ceil(right / track.element_length))
+        end = positions[-1]
+        rails = np.concatenate(
+            [
+                -left + left * np.arange(n_left) / n_left,
+                np.asarray(positions),
+                end + right * np.arange(1, n_right + 1) / n_right,
+            ]
+        )
     return Mesh(
         node_positions=np.asarray(positions),
         support_nodes=np.asarray(support_nodes),
         element_span=np.asarray(spans),
         element_length=np.asarray(lengths),
+        rail_nodes=rails,
     )
 
 
@@ -151,10 +185,20 @@ def number(structure: Structure, mesh: Mesh) -> Numbering:
         for k, described in enumerate(structure.supports):
             if described.has_cap:
                 cap[c, k] = new(f"cap{k}/chord{c + 1}")
+    rail_nodes = mesh.rail_nodes.size
+    rail_deflection = np.full((2, rail_nodes), -1)
+    rail_rotation = np.full((2, rail_nodes), -1)
+    for r in range(2 if rail_nodes else 0):
+        for g, x in enumerate(mesh.rail_nodes):
+            rail_deflection[r, g] = new(f"rail{r + 1}@{x:.4f}/w")
+            rail_rotation[r, g] = new(f"rail{r + 1}@{x:.4f}/theta")
+        fixed.extend([int(rail_deflection[r, 0]), int(rail_deflection[r, -1])])
     return Numbering(
         deflection=deflection,
         rotation=rotation,
         cap=cap,
+        rail_deflection=rail_deflection,
+        rail_rotation=rail_rotation,
         fixed=np.asarray(sorted(fixed), dtype=int),
         count=len(labels),
         labels=tuple(labels),
@@ -183,6 +227,8 @@ class StructureSystem:
     element_dofs:
         ``(chords, lines, elements, 4)``: free indices of ``(w_a, θ_a, w_b, θ_b)`` of every
         line's element (``-1`` where fixed or where a chord has fewer lines).
+    rail_element_dofs:
+        ``(2, rail elements, 4)``: the same for the rails' elements (empty without a track).
     line_share, line_rigidity:
         ``(chords, lines, spans)``: each line's share of a load, and its ``EI``.
     fixed_coupling:
@@ -201,6 +247,7 @@ class StructureSystem:
     numbering: Numbering
     free_index: IndexArray
     element_dofs: IndexArray
+    rail_element_dofs: IndexArray
     line_share: Array
     line_rigidity: Array
     fixed_coupling: Sparse
@@ -212,17 +259,25 @@ class StructureSystem:
         return self.dofs.size
 
     def locate(self, positions: ArrayLike) -> tuple[IndexArray, Array, NDArray[np.bool_]]:
-        """The element and local coordinate ``ξ`` of every position, and which are on it.
+        """The chord element and local ``ξ`` of every position, and which are on the chords."""
+        return locate(self.mesh.node_positions, positions)
 
-        A position on a node belongs to the element to its right (the last element for the
-        far end); positions off the structure get element 0 and ``on = False``.
+    def wheel_weights(self, positions: ArrayLike, rails: ArrayLike) -> tuple[IndexArray, Array]:
+        """Free indices and weights ``N_i`` of the rail under wheels at ``positions``.
+
+        With a track, the weights of the wheel's own rail beam (zero beyond the approaches,
+        where the wheel is on rigid ground); without one, those of the chords, shared as
+        Eq. 4.14 says (:meth:`weights`).
         """
-        x = np.asarray(positions, dtype=float)
-        nodes = self.mesh.node_positions
-        on = (x >= nodes[0]) & (x <= nodes[-1])
-        element = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, nodes.size - 2)
-        xi = (x - nodes[element]) / self.mesh.element_length[element]
-        return element, np.where(on, np.clip(xi, 0.0, 1.0), 0.0), on
+        if self.structure.track is None:
+            return self.weights(positions, rail_shares(self.structure, rails))
+        element, xi, on = locate(self.mesh.rail_nodes, positions)
+        h = self.mesh.rail_element_length[element]
+        shapes = beam.shape_functions(xi, h).reshape(xi.size, 4)
+        rail = np.asarray(rails, dtype=int).reshape(-1) - 1
+        dofs = self.rail_element_dofs[np.broadcast_to(rail, element.shape), element]
+        weight = np.where((dofs >= 0) & on[:, None], shapes, 0.0)
+        return np.where(dofs >= 0, dofs, 0), weight
 
     def weights(
         self,
@@ -264,14 +319,25 @@ class StructureSystem:
             weight.transpose(order).reshape(xi.size, chords * lines * 4),
         )
 
-    def load_vector(
-        self, positions: ArrayLike, chord_shares: ArrayLike, forces: ArrayLike
-    ) -> Array:
-        """The free load vector of point forces (N, downward) at ``positions``."""
-        index, weight = self.weights(positions, chord_shares)
+    def load_vector(self, positions: ArrayLike, rails: ArrayLike, forces: ArrayLike) -> Array:
+        """The free load vector of wheel forces (N, downward) at ``positions`` on ``rails``."""
+        index, weight = self.wheel_weights(positions, rails)
         load = np.zeros(self.size)
         np.add.at(load, index, weight * np.asarray(forces, dtype=float).reshape(-1, 1))
         return load
+
+
+def locate(nodes: Array, positions: ArrayLike) -> tuple[IndexArray, Array, NDArray[np.bool_]]:
+    """The element and local coordinate ``ξ`` of every position on a line of ``nodes``.
+
+    A position on a node belongs to the element to its right (the last element for the far
+    end); positions off the line get element 0, ``ξ = 0`` and ``on = False``.
+    """
+    x = np.asarray(positions, dtype=float).reshape(-1)
+    on = (x >= nodes[0]) & (x <= nodes[-1])
+    element = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, nodes.size - 2)
+    xi = (x - nodes[element]) / (nodes[element + 1] - nodes[element])
+    return element, np.where(on, np.clip(xi, 0.0, 1.0), 0.0), on
 
 
 def rail_shares(structure: Structure, rails: ArrayLike) -> Array:
@@ -345,6 +411,7 @@ def _assemble(structure: Structure, mesh: Mesh, numbering: Numbering) -> tuple[S
                 add("M", [cap], np.array([[described.cap_mass]]))
                 if described.damping > 0.0:
                     add("C", [cap], np.array([[described.damping]]))
+    _assemble_track(structure, mesh, numbering, add)
     out: list[Sparse] = []
     for which in ("K", "M", "C"):
         if rows[which]:
@@ -363,6 +430,66 @@ def _assemble(structure: Structure, mesh: Mesh, numbering: Numbering) -> tuple[S
 
 #: Above this many degrees of freedom the eigenproblem is solved sparse (ARPACK).
 DENSE_EIGEN_LIMIT = 400
+
+
+def _assemble_track(
+    structure: Structure,
+    mesh: Mesh,
+    numbering: Numbering,
+    add: Callable[[str, list[int] | IndexArray, Array], None],
+) -> None:
+    """The rails' elements, the approaches' foundation and the deck between rails and chords.
+
+    Over a bridge element the deck spring acts on the compression
+    ``δ(x) = w_r(x) - Σ_c s_c Σ_l s_l w_{c,l}(x)`` (rail over chords with Eq. 4.14's shares
+    ``s_c``, each chord's lines with their shares ``s_l``). With every ``w`` interpolated by
+    the same Hermite cubics on the same element, ``∫ k δ² dx`` is ``(t tᵀ) ⊗ ∫ k N Nᵀ dx``
+    over the groups of four element degrees of freedom, ``t`` their coefficients.
+    """
+    track = structure.track
+    if track is None:
+        return
+    left_elements = mesh.left_rail_elements
+    bridge_elements = mesh.element_span.size
+    for r in range(2):
+        shares = (1.0 - structure.chord_share(r + 1), structure.chord_share(r + 1))
+        for e, h in enumerate(mesh.rail_element_length):
+            dofs = [
+                numbering.rail_deflection[r, e],
+                numbering.rail_rotation[r, e],
+                numbering.rail_deflection[r, e + 1],
+                numbering.rail_rotation[r, e + 1],
+            ]
+            add("K", dofs, beam.stiffness(track.rail.flexural_rigidity, h))
+            add("M", dofs, beam.consistent_mass(track.rail.mass_per_length, h))
+            chord_element = e - left_elements
+            if 0 <= chord_element < bridge_elements:
+                groups = [dofs]
+                coefficients = [1.0]
+                span = int(mesh.element_span[chord_element])
+                for c, chord in enumerate(structure.chords):
+                    for line_index, line_share in enumerate(chord.line_shares(span)):
+                        groups.append(
+                            [
+                                numbering.deflection[c, chord_element],
+                                numbering.rotation[c, line_index, chord_element, 1],
+                                numbering.deflection[c, chord_element + 1],
+                                numbering.rotation[c, line_index, chord_element + 1, 0],
+                            ]
+                        )
+                        coefficients.append(-shares[c] * line_share)
+                t = np.asarray(coefficients)
+                unit = beam.foundation_stiffness(1.0, h)
+                pattern = np.asarray(np.kron(np.outer(t, t), unit), dtype=np.float64)
+                group_dofs = np.concatenate(groups)
+                add("K", group_dofs, track.deck_stiffness * pattern)
+                if track.deck_damping > 0.0:
+                    add("C", group_dofs, track.deck_damping * pattern)
+            else:
+                side = 0 if e < left_elements else 1
+                add("K", dofs, beam.foundation_stiffness(track.approach_modulus[side], h))
+                if track.approach_damping > 0.0:
+                    add("C", dofs, beam.foundation_stiffness(track.approach_damping, h))
 
 
 def lowest_circular_frequencies(stiffness: Sparse, mass: Sparse, count: int) -> tuple[Array, Array]:
@@ -460,11 +587,37 @@ def build_structure(structure: Structure) -> StructureSystem:
                 line_share[c, line_index, span] = chord.line_shares(span)[line_index]
                 line_rigidity[c, line_index, span] = line.flexural_rigidity[span]
 
+    rail_elements = mesh.rail_nodes.size - 1 if mesh.rail_nodes.size else 0
+    e = np.arange(rail_elements)
+    rail_element_dofs = np.stack(
+        [
+            free_index[
+                np.stack(
+                    [
+                        numbering.rail_deflection[r, e],
+                        numbering.rail_rotation[r, e],
+                        numbering.rail_deflection[r, e + 1],
+                        numbering.rail_rotation[r, e + 1],
+                    ],
+                    axis=1,
+                )
+            ]
+            if rail_elements
+            else np.zeros((0, 4), dtype=int)
+            for r in range(2)
+        ]
+    )
     labels = [numbering.labels[index] for index in free]
     dofs = DofMap.of(
         [
             (name, [label for label in labels if label.startswith(prefix)])
-            for name, prefix in (("chord1", "chord1@"), ("chord2", "chord2@"), ("caps", "cap"))
+            for name, prefix in (
+                ("chord1", "chord1@"),
+                ("chord2", "chord2@"),
+                ("caps", "cap"),
+                ("rail1", "rail1@"),
+                ("rail2", "rail2@"),
+            )
         ]
     )
     if dofs.labels != tuple(labels):
@@ -479,6 +632,7 @@ def build_structure(structure: Structure) -> StructureSystem:
         numbering=numbering,
         free_index=free_index,
         element_dofs=element_dofs,
+        rail_element_dofs=rail_element_dofs,
         line_share=line_share,
         line_rigidity=line_rigidity,
         fixed_coupling=k_all[numbering.fixed][:, free].tocsr(),
@@ -516,8 +670,7 @@ def influence_line(
     np.add.at(output, index[0], weight[0])
     adjoint = static_displacement(system, output)
     x = np.asarray(positions, dtype=float)
-    rails = np.full(x.shape, rail)
-    load_index, load_weight = system.weights(x, rail_shares(system.structure, rails))
+    load_index, load_weight = system.wheel_weights(x, np.full(x.shape, rail))
     return np.asarray(np.sum(load_weight * adjoint[load_index], axis=1), dtype=float)
 
 

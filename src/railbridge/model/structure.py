@@ -248,6 +248,9 @@ class Structure:
     damping_ratio:
         ``ξ`` of the mass-proportional damping ``C = 2 ξ ω₁ M`` of the thesis (Section
         4.3.2.3), with ``ω₁`` the structure's lowest circular frequency.
+    track:
+        The rails over the bridge and the approaches (:class:`Track`); ``None`` for the
+        thesis's idealisation, wheels directly on the chords and rigid ground off them.
     """
 
     name: str
@@ -259,6 +262,7 @@ class Structure:
     elements_per_span: tuple[int, ...] = (8,)
     mass_model: MassModel = "consistent"
     damping_ratio: float = 0.0
+    track: Track | None = None
 
     def __post_init__(self) -> None:
         spans = tuple(float(value) for value in self.spans)
@@ -320,3 +324,75 @@ class Structure:
     def chord_share(self, rail: int) -> float:
         """``γ = d_ρ / d``: the fraction of a load on ``rail`` (1 or 2) carried by chord 2."""
         return self.rail_offsets[rail - 1] / self.chord_spacing
+
+
+@dataclass(frozen=True)
+class Rail:
+    """One rail as a beam (SI units).
+
+    Attributes
+    ----------
+    flexural_rigidity:
+        ``EI`` of the rail about its horizontal axis (N·m²); 115 RE rail: ``I = 65.6 in⁴``
+        (AREMA Manual, Ch. 4), ``EI ≈ 5.5·10⁶ N·m²``.
+    mass_per_length:
+        Mass of the rail with its share of ties and fastenings (kg/m).
+    """
+
+    flexural_rigidity: float
+    mass_per_length: float
+
+    def __post_init__(self) -> None:
+        positive("flexural_rigidity", self.flexural_rigidity)
+        positive("mass_per_length", self.mass_per_length)
+
+
+@dataclass(frozen=True)
+class Track:
+    """The rails over the bridge and over the approaches on each side.
+
+    Over an approach each rail is a beam on a Winkler foundation whose modulus is Talbot's
+    track modulus ``u`` (load per unit length of rail per unit deflection, thesis Section
+    3.6.1, Table 3.9), or the initial slope ``K₀`` of the Kerr–Shenton bilinear fit (Table
+    3.10). Over the bridge each rail rests on its chords through the deck: a distributed
+    spring (ties and pads on an open deck; the ballast layer on a ballast deck) between the
+    rail and ``(1-γ) w₁ + γ w₂`` of the chords under it. The rails are pinned at the far ends
+    of the approaches, which must be long enough for the entry there not to reach the bridge.
+
+    Attributes
+    ----------
+    rail:
+        The rail.
+    deck_stiffness, deck_damping:
+        Rail–chord connection over the bridge, per unit length of rail (N/m per m, N·s/m
+        per m).
+    approach_modulus:
+        Track modulus of the (left, right) approach, per rail (N/m per m).
+    approach_damping:
+        Viscous damping of the approach foundation per unit length (N·s/m per m).
+    approach_lengths:
+        Lengths of the (left, right) approaches (m).
+    element_length:
+        Target length of the rail elements over the approaches (m).
+    """
+
+    rail: Rail
+    deck_stiffness: float
+    approach_modulus: tuple[float, float]
+    approach_lengths: tuple[float, float]
+    deck_damping: float = 0.0
+    approach_damping: float = 0.0
+    element_length: float = 0.5
+
+    def __post_init__(self) -> None:
+        positive("deck_stiffness", self.deck_stiffness)
+        non_negative("deck_damping", self.deck_damping)
+        non_negative("approach_damping", self.approach_damping)
+        positive("element_length", self.element_length)
+        for name in ("approach_modulus", "approach_lengths"):
+            pair = tuple(getattr(self, name))
+            if len(pair) != 2:
+                raise InputError(name, pair, "two values (left approach, right approach)")
+            for index, value in enumerate(pair):
+                positive(f"{name}[{index}]", value)
+            object.__setattr__(self, name, (float(pair[0]), float(pair[1])))

@@ -1,0 +1,120 @@
+"""The result of one crossing of a coupled structure–train system, and what follows from it.
+
+Everything here is computed from the recorded histories after the time loop: the contact
+force of every wheel, any quantity (deflection, slope, moment, shear; and their velocities or
+accelerations) at any section of either chord, and low-pass filtered versions of all of
+them, as the field instruments saw them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.signal
+from numpy.typing import NDArray
+
+from railbridge.assembly.coupled import CoupledSystem
+from railbridge.errors import InputError
+from railbridge.solve.coupled_loop import CHUNK, Histories
+from railbridge.solve.excitation import tabulate
+
+Array = NDArray[np.float64]
+
+#: Default low-pass band (Hz) for accelerations and forces.
+DEFAULT_CUTOFF = 60.0
+
+
+def lowpass(history: Array, time_step: float, cutoff: float = DEFAULT_CUTOFF) -> Array:
+    """Zero-phase 4th-order Butterworth low-pass along axis 0 (``scipy.signal.sosfiltfilt``).
+
+    The filter is run forwards and backwards, so the passband has no phase lag and an
+    effective order of 8; the cut-off must lie below the Nyquist frequency ``1/(2Δt)``.
+    """
+    nyquist = 0.5 / time_step
+    if not 0.0 < cutoff < nyquist:
+        raise InputError("cutoff", cutoff, f"a frequency between 0 and {nyquist:g} Hz")
+    sos = scipy.signal.butter(4, cutoff, btype="low", fs=1.0 / time_step, output="sos")
+    data = np.asarray(history, dtype=float)
+    if data.shape[0] <= 27:  # sosfiltfilt's default padding needs more samples
+        return data.copy()
+    return np.asarray(scipy.signal.sosfiltfilt(sos, data, axis=0), dtype=float)
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """One crossing: the system, the speed and the histories of every degree of freedom."""
+
+    system: CoupledSystem
+    speed: float
+    time_step: float
+    histories: Histories
+
+    @property
+    def time(self) -> Array:
+        """``(steps + 1,)`` times (s)."""
+        return self.histories.time
+
+    def dof(self, label: str, kind: str = "displacement") -> Array:
+        """The history of the degree of freedom labelled ``label``."""
+        return np.asarray(getattr(self.histories, kind)[:, self.system.dofs.index(label)])
+
+    def contact_force(self) -> Array:
+        """``(steps + 1, wheels)``: each wheel's force on the rail (N, downward positive).
+
+        ``F_i = P_i + k_c (z_w - N_iᵀ u) + c_c (ż_w - N_iᵀ u̇)`` (see
+        :mod:`railbridge.assembly.coupled`); ``P_i`` for a moving force.
+        """
+        system = self.system
+        wheels = system.wheels
+        steps = self.time.size
+        force = np.empty((steps, wheels.count))
+        has = wheels.dof >= 0
+        z = self.histories.displacement
+        zdot = self.histories.velocity
+        for first in range(0, steps, CHUNK):
+            count = min(CHUNK, steps - first)
+            rows = slice(first, first + count)
+            table = tabulate(system, self.speed, self.time_step, first, count)
+            rail = _contact_values(z[rows], table.index, table.weight)
+            rate = _contact_values(zdot[rows], table.index, table.weight)
+            compression = np.where(has, z[rows][:, np.maximum(wheels.dof, 0)], 0.0) - rail
+            compression_rate = np.where(has, zdot[rows][:, np.maximum(wheels.dof, 0)], 0.0) - rate
+            force[rows] = (
+                wheels.static_load
+                + wheels.contact_stiffness * compression
+                + wheels.contact_damping * compression_rate
+            )
+        return force
+
+    def section(
+        self,
+        position: float,
+        quantity: str = "deflection",
+        chord: int = 1,
+        kind: str = "displacement",
+    ) -> Array:
+        """The history of ``quantity`` at ``position`` (m from the structure's start) of ``chord``.
+
+        ``kind`` ``"velocity"`` or ``"acceleration"`` takes the same quantity's rate; e.g.
+        ``section(x, "deflection", kind="acceleration")`` is the chord's vertical
+        acceleration there, ``section(x, "moment")`` its bending moment (N·m, sagging
+        positive).
+        """
+        if chord not in (1, 2):
+            raise InputError("chord", chord, "1 or 2")
+        structure = self.system.structure
+        if not 0.0 <= position <= structure.structure.length:
+            raise InputError(
+                "position", position, f"a section from 0 to {structure.structure.length:g} m"
+            )
+        shares = np.array([[1.0, 0.0]]) if chord == 1 else np.array([[0.0, 1.0]])
+        index, weight = structure.weights([position], shares, quantity)
+        values = getattr(self.histories, kind)
+        return np.asarray(values[:, index[0]] @ weight[0], dtype=float)
+
+
+def _contact_values(values: Array, index: NDArray[np.int_], weight: Array) -> Array:
+    """``N_iᵀ u`` of every wheel at every step of a chunk: ``(steps, wheels)``."""
+    steps = np.arange(values.shape[0])[:, None, None]
+    return np.asarray(np.sum(values[steps, index] * weight, axis=2), dtype=float)

@@ -1,0 +1,178 @@
+"""The time loop over a coupled structure–train system (the reference solver of v2).
+
+Per step it adds the wheels' contact terms (from tabulated kinematics) to the constant
+matrices, forms the generalized-α effective matrix, factorizes it sparse (SuperLU) and
+solves. It records the state; contact forces, section forces and everything else are derived
+from the histories afterwards (:mod:`railbridge.results.crossing`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse
+import scipy.sparse.linalg
+from numpy.typing import NDArray
+
+from railbridge.assembly.coupled import CoupledSystem
+from railbridge.assembly.structure import Sparse
+from railbridge.errors import SimulationError
+from railbridge.solve.excitation import Excitation, tabulate
+from railbridge.solve.generalized_alpha import GeneralizedAlpha
+
+Array = NDArray[np.float64]
+Progress = Callable[[float], None]
+
+#: Steps of kinematics tabulated at a time.
+CHUNK = 512
+
+
+@dataclass(frozen=True)
+class Histories:
+    """The state at every step: ``(steps + 1, dofs)`` each, and the times."""
+
+    time: Array
+    displacement: Array
+    velocity: Array
+    acceleration: Array
+
+
+def wheel_terms(
+    system: CoupledSystem, index: NDArray[np.int_], weight: Array, coefficient: Array
+) -> Sparse:
+    """``Σ_i c_i [N_i N_iᵀ, -N_i e_wᵀ; -e_w N_iᵀ, 0]`` over the wheels with a degree of freedom.
+
+    ``index``/``weight`` are one step's ``(wheels, p)`` tables; ``coefficient`` is ``k_c`` or
+    ``c_c`` per wheel. The constant ``e_w e_wᵀ`` part is in the system's matrices already.
+    """
+    size = system.size
+    chosen = (system.wheels.dof >= 0) & (coefficient > 0.0) & np.any(weight != 0.0, axis=1)
+    if not np.any(chosen):
+        return scipy.sparse.csr_matrix((size, size))
+    idx = index[chosen]
+    w = weight[chosen] * np.sqrt(coefficient[chosen])[:, None]
+    wheel = system.wheels.dof[chosen]
+    p = idx.shape[1]
+    rows = [np.repeat(idx, p, axis=1).ravel(), idx.ravel(), np.repeat(wheel, p)]
+    cols = [np.tile(idx, (1, p)).ravel(), np.repeat(wheel, p), idx.ravel()]
+    scale = np.sqrt(coefficient[chosen])[:, None]
+    values = [
+        (w[:, :, None] * w[:, None, :]).ravel(),
+        (-w * scale).ravel(),
+        (-w * scale).ravel(),
+    ]
+    return scipy.sparse.coo_matrix(
+        (np.concatenate(values), (np.concatenate(rows), np.concatenate(cols))), shape=(size, size)
+    ).tocsr()
+
+
+def wheel_load(system: CoupledSystem, index: NDArray[np.int_], weight: Array) -> Array:
+    """``Σ_i P_i N_i``: the wheels' static loads on the structure at one step."""
+    load = np.zeros(system.size)
+    np.add.at(load, index, weight * system.wheels.static_load[:, None])
+    return load
+
+
+def step_matrices(
+    system: CoupledSystem, excitation: Excitation, row: int
+) -> tuple[Sparse, Sparse, Array]:
+    """``K``, ``C`` and ``f`` at one tabulated step."""
+    index, weight = excitation.index[row], excitation.weight[row]
+    wheels = system.wheels
+    stiffness = system.stiffness + wheel_terms(system, index, weight, wheels.contact_stiffness)
+    damping = system.damping
+    if np.any(wheels.contact_damping > 0.0):
+        damping = damping + wheel_terms(system, index, weight, wheels.contact_damping)
+    return stiffness, damping, wheel_load(system, index, weight)
+
+
+def integrate(
+    system: CoupledSystem,
+    speed: float,
+    time_step: float,
+    steps: int,
+    rule: GeneralizedAlpha,
+    progress: Progress | None = None,
+) -> Histories:
+    """Integrate ``steps`` steps from rest in static equilibrium (module docstring)."""
+    n = system.size
+    dt = time_step
+    am, af, beta, gamma = rule.alpha_m, rule.alpha_f, rule.beta, rule.gamma
+    cm = (1.0 - am) / (beta * dt * dt)
+    cc = (1.0 - af) * gamma / (beta * dt)
+    ck = 1.0 - af
+    mass = system.mass
+    z = np.zeros((steps + 1, n))
+    zdot = np.zeros_like(z)
+    zddot = np.zeros_like(z)
+
+    excitation = tabulate(system, speed, dt, 0, min(CHUNK, steps + 1))
+    stiffness, damping, load = step_matrices(system, excitation, 0)
+    u, v = np.zeros(n), np.zeros(n)
+    a = initial_acceleration(mass, load - stiffness @ u - damping @ v)
+    zddot[0] = a
+    internal = stiffness @ u + damping @ v
+    limit = 0.1 * system.structure.structure.length
+    report_every = max(1, steps // 50)
+    for step in range(1, steps + 1):
+        row = step - excitation.first
+        if row >= excitation.time.size:
+            excitation = tabulate(system, speed, dt, step, min(CHUNK, steps + 1 - step))
+            row = 0
+        stiffness, damping, new_load = step_matrices(system, excitation, row)
+        effective = (cm * mass + cc * damping + ck * stiffness).tocsc()
+        rhs = (
+            (1.0 - af) * new_load
+            + af * load
+            - af * internal
+            - am * (mass @ a)
+            + (1.0 - am) * (mass @ ((u + dt * v) / (beta * dt * dt) + (0.5 / beta - 1.0) * a))
+            + (1.0 - af)
+            * (
+                damping
+                @ (
+                    gamma / (beta * dt) * u
+                    - (1.0 - gamma / beta) * v
+                    - dt * (1.0 - 0.5 * gamma / beta) * a
+                )
+            )
+        )
+        u_new = scipy.sparse.linalg.splu(effective).solve(rhs)
+        a_new = (u_new - u - dt * v) / (beta * dt * dt) - (0.5 / beta - 1.0) * a
+        v = v + dt * ((1.0 - gamma) * a + gamma * a_new)
+        u, a, load = u_new, a_new, new_load
+        internal = stiffness @ u + damping @ v
+        check_finite(system, u, step * dt, limit)
+        z[step], zdot[step], zddot[step] = u, v, a
+        if progress is not None and step % report_every == 0:
+            progress(step / steps)
+    time = np.asarray(np.arange(steps + 1) * dt, dtype=np.float64)
+    return Histories(time, z, zdot, zddot)
+
+
+def initial_acceleration(mass: Sparse, force: Array) -> Array:
+    """``M a₀ = f₀ - K z₀ - C ż₀`` on the degrees of freedom that have mass (0 elsewhere)."""
+    a = np.zeros(force.size)
+    massive = np.flatnonzero(np.asarray(abs(mass).sum(axis=1)).ravel() > 0.0)
+    if massive.size and np.any(force[massive]):
+        block = mass[massive][:, massive].tocsc()
+        a[massive] = scipy.sparse.linalg.spsolve(block, force[massive])
+    return a
+
+
+def check_finite(system: CoupledSystem, u: Array, time: float, limit: float) -> None:
+    """Stop a run that diverged, naming the time and the degree of freedom, with a hint."""
+    s = system.structure_size
+    bad = ~np.isfinite(u)
+    if not np.any(bad):
+        bad = np.zeros_like(bad)
+        bad[:s] = np.abs(u[:s]) > limit
+    if np.any(bad):
+        label = system.dofs.labels[int(np.flatnonzero(bad)[0])]
+        raise SimulationError(
+            f"the solution diverged at t = {time:.6g} s in {label} (a structure displacement "
+            f"beyond a tenth of its length, or not finite); reduce the time step or add "
+            f"numerical dissipation (a generalized-alpha spectral radius below 1)"
+        )
