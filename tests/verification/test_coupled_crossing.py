@@ -15,37 +15,24 @@ import math
 import numpy as np
 import pytest
 
-from railbridge.assembly.coupled import couple
-from railbridge.assembly.structure import build_structure
-from railbridge.assembly.vehicles import vehicle_blocks
 from railbridge.model.loads import moving_forces, sprung_mass
-from railbridge.model.structure import RIGID, Chord, StringerLine, Structure
-from railbridge.model.train import Train
-from railbridge.model.vehicle import Vehicle
-from railbridge.results.crossing import Crossing, lowpass
-from railbridge.solve.coupled_loop import integrate
+from railbridge.model.structure import RIGID, Structure
 from railbridge.solve.generalized_alpha import GeneralizedAlpha
 from railbridge.verification.references import moving_force_midspan, sprung_mass_modal
+from railbridge.verification.structures import G as STRUCTURES_G
+from railbridge.verification.structures import beam_structure, crossing, refinement_peaks
 
 LENGTH = 20.0  # m
 EI = 2.0e9  # N m^2
 MASS = 8000.0  # kg/m
-G = 9.81
+G = STRUCTURES_G  # the g the shared crossing uses
 
 
-def beam(elements: int, damping_ratio: float = 0.0, length: float = LENGTH) -> Structure:
-    chord = Chord((StringerLine((EI,), ()),), (MASS,))
-    return Structure(
-        "beam", (length,), (RIGID, RIGID), (chord, chord), 1.0, (0.0, 0.0),
-        elements_per_span=(elements,), damping_ratio=damping_ratio,
-    )  # fmt: skip
-
-
-def crossing(structure: Structure, train: Train, speed: float, dt: float, rule: GeneralizedAlpha,
-             contact: float | None = None, extra: float = 0.0) -> Crossing:  # fmt: skip
-    system = couple(build_structure(structure), vehicle_blocks(train, G), contact)
-    steps = round((structure.length + train.length + extra) / speed / dt)
-    return Crossing(system, speed, dt, integrate(system, speed, dt, steps, rule))
+def beam(elements: int, length: float = LENGTH) -> Structure:
+    """The verification beam: both rails over chord 1, which carries the whole load."""
+    return beam_structure(
+        (length,), elements=elements, flexural_rigidity=EI, mass_per_length=MASS, single_beam=True
+    )
 
 
 def test_moving_force_matches_frybas_series() -> None:
@@ -78,8 +65,9 @@ def test_sprung_mass_matches_the_modal_solution() -> None:
     speed = 30.0
     train = sprung_mass(mass, k)
     result = crossing(
-        beam(16), train, speed, 1e-3, GeneralizedAlpha.from_spectral_radius(1.0), contact=1e11
-    )
+        beam(16), train, speed, 1e-3, GeneralizedAlpha.from_spectral_radius(1.0),
+        contact_stiffness=1e11,
+    )  # fmt: skip
     inside = result.time <= LENGTH / speed
     times = result.time[inside]
     midspan, body = sprung_mass_modal(mass, k, 0.0, speed, LENGTH, EI, MASS, 0.0, G, times)
@@ -128,65 +116,34 @@ def test_hht_and_newmark_are_members_of_the_family() -> None:
     )
 
 
-def freight_car() -> Vehicle:
-    # A loaded 286,000 lb four-axle car (axle load 71.5 kip; truck wheelbase 5 ft 8 in;
-    # truck centres 40 ft 4 in; AAR limits). The body and suspension values are assumed,
-    # typical of a three-piece truck's spring nest (a few MN/m per wheel).
-    kip, foot = 4448.2216, 0.3048
-    wheel_load = 71.5 * kip / 2
-    unsprung = 1200.0 / 2  # half a wheelset (kg)
-    sprung = wheel_load / 9.80665 - unsprung
-    return Vehicle.four_axle(
-        name="286k loaded (assumed suspension)",
-        body_mass=8 * sprung,
-        pitch_inertia=8 * sprung * (20 * foot) ** 2 / 3,
-        roll_inertia=8 * sprung * 1.0**2,
-        truck_half_spacing=20.17 * foot,
-        axle_half_spacing=2.83 * foot,
-        contact_half_gauge=0.7175,
-        wheel_stiffness=2.0e6,
-        sprung_mass_per_wheel=sprung,
-        unsprung_mass_per_wheel=unsprung,
-    )
-
-
-def open_deck_14ft(elements: int) -> Structure:
-    # 14 ft open-deck span, four 8 x 16 in stringers per chord, E = 1.65e6 psi (the thesis's
-    # E of S2, Table 3.2); chord mass: stringers (35 lb/ft^3) plus ties and rails, assumed.
-    inch = 0.0254
-    ei = 1.65e6 * 6894.757 * 4 * 8 * 16**3 / 12 * inch**4
-    mass = 4 * 8 * 16 * inch**2 * 560.0 + 300.0
-    chord = Chord((StringerLine((ei,), ()),), (mass,))
-    return Structure(
-        "14 ft open deck", (14 * 0.3048,), (RIGID, RIGID), (chord, chord), 1.524, (0.0, 1.524),
-        elements_per_span=(elements,), damping_ratio=0.02,
-    )  # fmt: skip
-
-
 def test_freight_train_converges_under_mesh_refinement() -> None:
     # The issue's case (loaded 286k cars, 14 ft open deck, 45 mph) with two cars for test time.
     # Generalized-α ρ∞ = 0.8, Δt = 0.5 ms. From 10 to 40 elements the peak midspan deflection
     # and peak midspan-filtered contact force change by < 1 % and the 60 Hz-filtered midspan
     # acceleration by < 5 % (the acceptance bounds of the issue); the lumped model diverged.
-    train = Train("two 286k cars", (freight_car(), freight_car()), (1.5,))
-    speed = 45 * 0.44704
-    rule = GeneralizedAlpha.from_spectral_radius(0.8)
-    dt = 5e-4
-    results = {}
-    for elements in (10, 40):
-        result = crossing(open_deck_14ft(elements), train, speed, dt, rule)
-        mid = 14 * 0.3048 / 2
-        deflection = float(np.max(result.section(mid)))
-        acceleration = lowpass(result.section(mid, kind="acceleration"), dt)
-        positions = result.system.wheels.positions(result.time, speed)
-        near = np.abs(positions - mid) < 0.25 * 14 * 0.3048
-        force = lowpass(result.contact_force(), dt)
-        results[elements] = (
-            deflection,
-            float(np.max(np.where(near, force, 0.0))),
-            float(np.max(np.abs(acceleration))),
-        )
-    coarse, fine = results[10], results[40]
+    coarse, fine = refinement_peaks(10), refinement_peaks(40)
     assert fine[0] == pytest.approx(coarse[0], rel=1e-2)
     assert fine[1] == pytest.approx(coarse[1], rel=1e-2)
     assert fine[2] == pytest.approx(coarse[2], rel=5e-2)
+
+
+def test_a_step_in_the_rail_is_reported_as_separation() -> None:
+    # A span on soft springs between rigid ground: the loaded chord end has settled ~2 mm
+    # when a wheel leaves it, so the wheel meets a step up and bounces off it, its contact
+    # force going negative (it would leave the rail). On rigid supports there is no step and
+    # no separation.
+    from railbridge.model.structure import Support
+
+    soft = Support("spring", stiffness=1e8)
+    car = sprung_mass(20e3, 5e6, unsprung_mass=1000.0)
+    rule = GeneralizedAlpha.from_spectral_radius(0.8)
+    for supports, expected in (((soft, soft), True), ((RIGID, RIGID), False)):
+        structure = Structure(
+            "s", (4.0,), supports, beam(8, length=4.0).chords, 1.0, (0.0, 0.0),
+            elements_per_span=(8,),
+        )  # fmt: skip
+        result = crossing(structure, car, 10.0, 1e-4, rule, run_out=0.5)
+        separations = result.separations()
+        assert bool(separations) is expected
+        if expected:
+            assert separations[0].position >= 4.0  # at the exit step, not before

@@ -27,4 +27,6 @@ def test_every_group_is_present() -> None:
         "convergence",
         "integrators",
         "invariants",
+        "structure",
+        "coupled",
     }

@@ -397,15 +397,11 @@ def _assemble(structure: Structure, mesh: Mesh, numbering: Numbering) -> tuple[S
                 add("K", [w], np.array([[described.stiffness]]))
                 if described.damping > 0.0:
                     add("C", [w], np.array([[described.damping]]))
+                if described.cap_mass > 0.0:
+                    add("M", [w], np.array([[described.cap_mass]]))
             elif described.has_cap:
                 cap = int(numbering.cap[c, support])
                 bearing = described.bearing_stiffness
-                if math.isinf(bearing):
-                    raise InputError(
-                        f"supports[{support}].bearing_stiffness",
-                        bearing,
-                        "a finite seat stiffness when the cap has mass (or cap_mass = 0)",
-                    )
                 add("K", [w, cap], bearing * np.array([[1.0, -1.0], [-1.0, 1.0]]))
                 add("K", [cap], np.array([[described.stiffness]]))
                 add("M", [cap], np.array([[described.cap_mass]]))

@@ -13,6 +13,7 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser with one sub-command per module."""
     from railbridge.cli import (
         field_command,
+        modes_command,
         presets_command,
         reproduce_command,
         run_command,
@@ -33,6 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
         sweep_command,
         verify_command,
         field_command,
+        modes_command,
     ):
         module.register(commands)
     return parser

@@ -42,6 +42,7 @@ DIMENSIONS: dict[str, tuple[str, str]] = {
     "flexural_rigidity": ("[force] * [length] ** 2", "N * m ** 2"),
     "mass_per_length": ("[mass] / [length]", "kg / m"),
     "angular_rate": ("1 / [time]", "rad / s"),
+    "rotational_stiffness": ("[force] * [length]", "N * m"),
 }
 
 #: Example of each dimension, used in error messages.
@@ -64,6 +65,7 @@ EXAMPLES: dict[str, str] = {
     "flexural_rigidity": "'8e9 N*m^2' or '2.8e12 lbf*in^2'",
     "mass_per_length": "'10000 kg/m' or '0.05 lbf*s^2/in^2'",
     "angular_rate": "'0.01 rad/s'",
+    "rotational_stiffness": "'5e6 N*m' (per radian) or '4.4e7 lbf*in'",
 }
 
 

@@ -212,10 +212,10 @@ class Support:
 
     @property
     def has_cap(self) -> bool:
-        """Whether the support adds a degree of freedom of its own (a cap on a bearing)."""
-        return self.kind == "pile-bent" and (
-            self.cap_mass > 0.0 or math.isfinite(self.bearing_stiffness)
-        )
+        """Whether the support adds a degree of freedom of its own: a cap on a compliant
+        bearing. With a rigid seat the cap moves with the stringers, its mass and the piles'
+        stiffness acting on the chord's own deflection there."""
+        return self.kind == "pile-bent" and math.isfinite(self.bearing_stiffness)
 
 
 RIGID = Support("rigid")

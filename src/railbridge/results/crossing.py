@@ -42,6 +42,17 @@ def lowpass(history: Array, time_step: float, cutoff: float = DEFAULT_CUTOFF) ->
 
 
 @dataclass(frozen=True)
+class Separation:
+    """An interval in which one wheel's contact force was negative."""
+
+    wheel: int
+    start: float
+    end: float
+    position: float
+    least_force: float
+
+
+@dataclass(frozen=True)
 class Crossing:
     """One crossing: the system, the speed and the histories of every degree of freedom."""
 
@@ -86,6 +97,31 @@ class Crossing:
                 + wheels.contact_damping * compression_rate
             )
         return force
+
+    def separations(self, force: Array | None = None) -> list[Separation]:
+        """Every interval in which a wheel's contact force is negative: the contact spring
+        pulls, so the wheel would really have left the rail (the linear contact does not
+        let it; :mod:`railbridge.assembly.coupled`). ``force`` reuses a computed
+        :meth:`contact_force`."""
+        values = self.contact_force() if force is None else force
+        negative = values < 0.0
+        found = []
+        positions = self.system.wheels.positions(self.time, self.speed)
+        for wheel in np.flatnonzero(np.any(negative, axis=0)):
+            edges = np.diff(np.concatenate([[0], negative[:, wheel].astype(int), [0]]))
+            for start, stop in zip(
+                np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True
+            ):
+                found.append(
+                    Separation(
+                        wheel=int(wheel),
+                        start=float(self.time[start]),
+                        end=float(self.time[stop - 1]),
+                        position=float(positions[start, wheel]),
+                        least_force=float(values[start:stop, wheel].min()),
+                    )
+                )
+        return found
 
     def section(
         self,

@@ -425,6 +425,8 @@ def _midspan_weights(response: Response) -> np.ndarray:
 
 def run_all(quick: bool = False) -> list[CaseResult]:
     """Every verification case (``quick``: fewer speed parameters)."""
+    from railbridge.verification.structures import structure_cases
+
     alphas = (0.1, 0.5, 1.0) if quick else (0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0)
     return [
         *moving_force_cases(alphas),
@@ -432,4 +434,5 @@ def run_all(quick: bool = False) -> list[CaseResult]:
         *sprung_mass_cases(),
         *convergence_cases(),
         *invariant_cases(),
+        *structure_cases(quick),
     ]

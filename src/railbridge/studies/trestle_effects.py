@@ -1,0 +1,174 @@
+"""What partial continuity, bent flexibility and approach track each do to the DDF and DLF.
+
+For each of the thesis's test bridges (spans S2 and S3) the train crosses four models, each
+adding one thing to the one before:
+
+1. ``simple span``: the measured span alone, simply supported on rigid supports, wheels
+   straight on the chords, rigid ground off it (the thesis's idealisation, with beam
+   elements and a wheel contact spring);
+2. ``lapped, rigid bents``: the whole trestle, its chords of lapped stringers (two stringer
+   lines, each butted at alternate bents);
+3. ``lapped, pile bents``: the same with its interior bents the pile bents of the preset,
+   sized to the measured rigid-body movement (Table 5.4), and rigid abutments: without rails
+   across it, a flexible end bent would be a step in the rail where rigid ground meets the
+   chord (an impact of ~2,500 kN at 10 mph through a 1.5 GN/m contact);
+4. ``+ approach track``: the rails modelled over 20 m approaches on the measured track
+   modulus (Table 3.9) and tied to the chords on the deck, and every bent of the preset a
+   pile bent, the end bents included.
+
+The DDF is the largest dynamic midspan deflection of the measured span over the largest
+quasi-static one (the same model's influence line under the static wheel loads: the crawl
+limit), per chord, as D_d / D_crawl of Tables 5.8A and 5.11; the DLF is the largest
+60 Hz-filtered contact force of a wheel within a quarter span of that midspan over its static
+load, per rail, as L_d / L_crawl of Tables 5.7A and 5.10.
+
+Run ``python -m railbridge.studies.trestle_effects`` (about ten minutes on two cores).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railbridge.assembly.coupled import couple
+from railbridge.assembly.structure import build_structure, influence_line
+from railbridge.assembly.vehicles import vehicle_blocks
+from railbridge.model import THESIS_GRAVITY
+from railbridge.model.structure import RIGID, Chord, Rail, StringerLine, Structure, Track
+from railbridge.model.train import Train
+from railbridge.presets import load_train
+from railbridge.presets.structures import load_structure
+from railbridge.results.crossing import Crossing, lowpass
+from railbridge.solve.coupled_loop import integrate
+from railbridge.solve.generalized_alpha import GeneralizedAlpha
+
+Array = NDArray[np.float64]
+MPH = 0.44704
+PSI = 6894.757293168
+#: The measured span of each trestle preset (index in its spans) and its approach modulus
+#: (Table 3.9, bridge approach, lb/in per in of rail).
+BRIDGES = {
+    "uppal1990-open-deck-trestle": ("S2", 1, 1124.38),
+    "uppal1990-ballast-deck-trestle": ("S3", 1, 944.30),
+}
+#: Rail–chord deck stiffness per unit length (N/m per m): an 8 x 8 in tie on the stringers
+#: at 12 in (open deck) and a ballast layer on planks (ballast deck); both assumed.
+DECK_STIFFNESS = {"uppal1990-open-deck-trestle": 3.3e8, "uppal1990-ballast-deck-trestle": 1.0e8}
+RAIL = Rail(flexural_rigidity=5.46e6, mass_per_length=60.0)  # 115 RE: I = 65.6 in^4
+
+
+@dataclass(frozen=True)
+class Factors:
+    """DDF per chord and DLF per rail of one crossing."""
+
+    model: str
+    speed_mph: float
+    ddf: tuple[float, float]
+    dlf: tuple[float, float]
+
+
+def variants(name: str) -> dict[str, Structure]:
+    """The four models of the bridge ``name`` (module docstring)."""
+    _, index, modulus = BRIDGES[name]
+    trestle = load_structure(name)
+    chord = trestle.chords[0]
+    rigidity = sum(line.flexural_rigidity[index] for line in chord.lines)
+    single_chord = Chord((StringerLine((rigidity,), ()),), (chord.mass_per_length[index],))
+    simple = replace(
+        trestle,
+        spans=(trestle.spans[index],),
+        supports=(RIGID, RIGID),
+        chords=(single_chord, single_chord),
+        elements_per_span=(trestle.elements_per_span[index],),
+    )
+    rigid = replace(trestle, supports=(RIGID,) * len(trestle.supports))
+    inner = replace(trestle, supports=(RIGID, *trestle.supports[1:-1], RIGID))
+    track = Track(
+        rail=RAIL,
+        deck_stiffness=DECK_STIFFNESS[name],
+        approach_modulus=(modulus * PSI, modulus * PSI),
+        approach_lengths=(20.0, 20.0),
+        element_length=0.25,
+    )
+    return {
+        "simple span": simple,
+        "lapped, rigid bents": rigid,
+        "lapped, pile bents": inner,
+        "+ approach track": replace(trestle, track=track),
+    }
+
+
+def measure(structure: Structure, midspan: float, train: Train, mph: float) -> tuple[Array, Array]:
+    """DDF per chord and DLF per rail of ``train`` crossing ``structure`` at ``mph``."""
+    system = couple(build_structure(structure), vehicle_blocks(train, THESIS_GRAVITY))
+    speed = mph * MPH
+    dt = 1e-3
+    start = structure.track.approach_lengths[0] if structure.track else 0.0
+    end = structure.track.approach_lengths[1] if structure.track else 0.0
+    travel = start + structure.length + end + train.length
+    steps = math.ceil(travel / speed / dt)
+    # the train starts with its first axle at the far end of the left approach
+    shifted = replace(
+        system, wheels=replace(system.wheels, distance=system.wheels.distance + start)
+    )
+    result = Crossing(
+        shifted,
+        speed,
+        dt,
+        integrate(shifted, speed, dt, steps, GeneralizedAlpha.from_spectral_radius(0.8)),
+    )
+    positions = shifted.wheels.positions(result.time, speed)
+    grid = np.linspace(-start, structure.length + end, 4001)
+    ddf = np.empty(2)
+    for chord in (1, 2):
+        dynamic = float(np.max(result.section(midspan, chord=chord)))
+        static = np.zeros(result.time.size)
+        for rail in (1, 2):
+            line = influence_line(
+                shifted.structure, midspan, "deflection", grid, rail=rail, chord=chord
+            )
+            chosen = shifted.wheels.rail == rail
+            static += np.sum(
+                np.interp(positions[:, chosen], grid, line, left=0.0, right=0.0)
+                * shifted.wheels.static_load[chosen],
+                axis=1,
+            )
+        ddf[chord - 1] = dynamic / float(np.max(static))
+    force = lowpass(result.contact_force(), dt)
+    quarter = 0.25 * structure.spans[min(1, len(structure.spans) - 1)]
+    near = np.abs(positions - midspan) <= quarter
+    dlf = np.empty(2)
+    for rail in (1, 2):
+        chosen = shifted.wheels.rail == rail
+        ratio = force[:, chosen] / shifted.wheels.static_load[chosen]
+        dlf[rail - 1] = float(np.max(np.where(near[:, chosen], ratio, 0.0)))
+    return ddf, dlf
+
+
+def run(speeds: tuple[float, ...] = (10.0, 30.0, 50.0)) -> list[tuple[str, Factors]]:
+    """Every bridge, model and speed; printed as it goes."""
+    train = load_train("uppal1990-test-train-2")
+    rows = []
+    for name, (label, index, _) in BRIDGES.items():
+        for model, structure in variants(name).items():
+            supports = structure.support_positions
+            span = min(index, len(structure.spans) - 1)
+            midspan = 0.5 * (supports[span] + supports[span + 1])
+            for mph in speeds:
+                ddf, dlf = measure(structure, midspan, train, mph)
+                factors = Factors(model, mph, (ddf[0], ddf[1]), (dlf[0], dlf[1]))
+                rows.append((label, factors))
+                print(
+                    f"{label}  {model:22s} {mph:4.0f} mph  DDF {ddf[0]:.3f} {ddf[1]:.3f}"
+                    f"  DLF {dlf[0]:.3f} {dlf[1]:.3f}",
+                    flush=True,
+                )
+    return rows
+
+
+if __name__ == "__main__":
+    run(tuple(float(v) for v in sys.argv[1:]) or (10.0, 30.0, 50.0))

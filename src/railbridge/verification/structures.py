@@ -1,0 +1,262 @@
+"""Verification of the multi-span structures and the coupled solver (v2).
+
+Closed forms for the structure (two-span continuous frequencies and moments, a semi-rigid
+joint, a pile bent in series, Hetényi's beam on elastic foundation, the track on an
+approach), Frýba's series for a moving force, and the convergence of a freight train on a
+14 ft open-deck span under mesh refinement, the case where the lumped model of thesis
+Chapter 4 diverged (6.6 / 37.7 / 1,717 g at 10 / 20 / 40 segments).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from railbridge.assembly.coupled import couple
+from railbridge.assembly.structure import (
+    build_structure,
+    influence_line,
+    lowest_circular_frequencies,
+    static_displacement,
+)
+from railbridge.assembly.vehicles import vehicle_blocks
+from railbridge.model.loads import moving_forces
+from railbridge.model.structure import (
+    CONTINUOUS,
+    RIGID,
+    Chord,
+    Joint,
+    Rail,
+    StringerLine,
+    Structure,
+    Support,
+    Track,
+)
+from railbridge.model.train import Train
+from railbridge.model.vehicle import Vehicle
+from railbridge.results.crossing import Crossing, lowpass
+from railbridge.solve.coupled_loop import integrate
+from railbridge.solve.generalized_alpha import GeneralizedAlpha
+from railbridge.verification.cases import CaseResult
+from railbridge.verification.references import moving_force_midspan
+
+G = 9.80665
+EI = 2.0e7  # N m^2, a timber chord
+MASS = 600.0  # kg/m
+P = 100e3  # N
+KIP = 4448.2216152605
+FOOT = 0.3048
+INCH = 0.0254
+PSI = 6894.757293168
+
+
+def beam_structure(
+    spans: tuple[float, ...],
+    joints: tuple[Joint, ...] = (),
+    supports: tuple[Support, ...] | None = None,
+    elements: int = 8,
+    flexural_rigidity: float = EI,
+    mass_per_length: float = MASS,
+    foundation: tuple[float, ...] = (),
+    track: Track | None = None,
+    single_beam: bool = False,
+) -> Structure:
+    """Two equal chords of one stringer line over ``spans``, a rail over each; with
+    ``single_beam`` both rails over chord 1, which then carries the whole load."""
+    line = StringerLine(
+        (flexural_rigidity,) * len(spans), joints or (CONTINUOUS,) * (len(spans) - 1)
+    )
+    chord = Chord((line,), (mass_per_length,) * len(spans), foundation)
+    return Structure(
+        name="verification",
+        spans=spans,
+        supports=supports or (RIGID,) * (len(spans) + 1),
+        chords=(chord, chord),
+        chord_spacing=1.524,
+        rail_offsets=(0.0, 0.0) if single_beam else (0.0, 1.524),
+        elements_per_span=(elements,),
+        track=track,
+    )
+
+
+def deflection_under(structure: Structure, x: float) -> float:
+    """The rail-1 deflection at ``x`` under ``P`` there (static)."""
+    system = build_structure(structure)
+    u = static_displacement(system, system.load_vector([x], [1], [P]))
+    index, weight = system.wheel_weights([x], [1])
+    return float(np.sum(weight[0] * u[index[0]]))
+
+
+def freight_car() -> Vehicle:
+    """A loaded 286,000 lb four-axle car: axle load 71.5 kip, truck wheelbase 5 ft 8 in,
+    truck centres 40 ft 4 in (AAR limits for a 286k car); body inertias and a spring nest of
+    2 MN/m per wheel are assumed (three-piece trucks have a few MN/m per side frame)."""
+    wheel_load = 71.5 * KIP / 2
+    unsprung = 600.0  # half a wheelset with its share of side frame, assumed (kg)
+    sprung = wheel_load / G - unsprung
+    return Vehicle.four_axle(
+        name="286k loaded car (assumed suspension)",
+        body_mass=8 * sprung,
+        pitch_inertia=8 * sprung * (20 * FOOT) ** 2 / 3,
+        roll_inertia=8 * sprung * 1.0**2,
+        truck_half_spacing=20.17 * FOOT,
+        axle_half_spacing=2.83 * FOOT,
+        contact_half_gauge=0.7175,
+        wheel_stiffness=2.0e6,
+        sprung_mass_per_wheel=sprung,
+        unsprung_mass_per_wheel=unsprung,
+    )
+
+
+def open_deck_14ft(elements: int) -> Structure:
+    """A 14 ft open-deck span of four 8 x 16 in stringers per chord, E = 1.65e6 psi (the
+    thesis's E, Table 4.1); chord mass: the stringers at 560 kg/m^3 and 300 kg/m of deck
+    (assumed); 2 % damping."""
+    rigidity = 1.65e6 * PSI * 4 * 8 * 16**3 / 12 * INCH**4
+    mass = 4 * 8 * 16 * INCH**2 * 560.0 + 300.0
+    chord = Chord((StringerLine((rigidity,), ()),), (mass,))
+    return Structure(
+        "14 ft open deck", (14 * FOOT,), (RIGID, RIGID), (chord, chord), 1.524, (0.0, 1.524),
+        elements_per_span=(elements,), damping_ratio=0.02,
+    )  # fmt: skip
+
+
+def crossing(
+    structure: Structure,
+    train: Train,
+    speed: float,
+    time_step: float,
+    rule: GeneralizedAlpha,
+    contact_stiffness: float | None = None,
+    run_out: float = 0.0,
+) -> Crossing:
+    """``train`` crossing ``structure`` from its first axle at ``x = 0`` until its last axle
+    is ``run_out`` (m) past the far end."""
+    system = couple(build_structure(structure), vehicle_blocks(train, G), contact_stiffness)
+    steps = round((structure.length + train.length + run_out) / speed / time_step)
+    return Crossing(system, speed, time_step, integrate(system, speed, time_step, steps, rule))
+
+
+def refinement_peaks(elements: int, cars: int = 2, time_step: float = 5e-4) -> tuple[float, ...]:
+    """Peak midspan deflection, 60 Hz-filtered contact force near midspan and 60 Hz-filtered
+    midspan acceleration of ``cars`` loaded 286k cars at 45 mph on :func:`open_deck_14ft`."""
+    train = Train(f"{cars} x 286k", tuple(freight_car() for _ in range(cars)), (1.5,) * (cars - 1))
+    speed = 45 * 0.44704
+    structure = open_deck_14ft(elements)
+    result = crossing(
+        structure, train, speed, time_step, GeneralizedAlpha.from_spectral_radius(0.8)
+    )
+    mid = structure.length / 2
+    positions = result.system.wheels.positions(result.time, speed)
+    near = np.abs(positions - mid) < 0.25 * structure.length
+    force = lowpass(result.contact_force(), time_step)
+    acceleration = lowpass(result.section(mid, kind="acceleration"), time_step)
+    return (
+        float(np.max(result.section(mid))),
+        float(np.max(np.where(near, force, 0.0))),
+        float(np.max(np.abs(acceleration))),
+    )
+
+
+def structure_cases(quick: bool = False) -> list[CaseResult]:
+    """The v2 verification cases (``quick`` leaves out the mesh-refinement runs)."""
+    cases = []
+    length = 4.0
+    cases.append(
+        CaseResult(
+            "structure", "two-span continuous: deflection under P at midspan of span 1",
+            "23 P L^3 / 1536 EI (AISC beam diagram 30)",
+            deflection_under(beam_structure((length, length)), length / 2),
+            23 * P * length**3 / (1536 * EI), 1e-9,
+        )
+    )  # fmt: skip
+    system = build_structure(beam_structure((length, length), elements=16))
+    omega, _ = lowest_circular_frequencies(system.stiffness, system.mass, 4)
+    scale = math.sqrt(EI / MASS) / length**2
+    cases.append(
+        CaseResult(
+            "structure", "two-span continuous: second frequency (16 elements per span)",
+            "lambda = 3.92660, tan = tanh (Blevins, Table 8-1)",
+            float(omega[2]), 3.92660231**2 * scale, 3e-6,
+        )
+    )  # fmt: skip
+    k_r = 1e7
+    joint_system = build_structure(beam_structure((length, length), joints=(Joint("spring", k_r),)))
+    moment = -influence_line(joint_system, length, "moment", [length / 2], chord=1)[0] * P
+    cases.append(
+        CaseResult(
+            "structure", "semi-rigid joint (1e7 N m/rad): support moment",
+            "slope-deflection: (P L^2/16EI) / (2L/3EI + 1/k_r)",
+            float(moment), (P * length**2 / (16 * EI)) / (2 * length / (3 * EI) + 1 / k_r), 1e-9,
+        )
+    )  # fmt: skip
+    bent = Support("pile-bent", stiffness=8e7, cap_mass=900.0, bearing_stiffness=2e8)
+    cases.append(
+        CaseResult(
+            "structure", "pile bents: midspan deflection on piles and bearing in series",
+            "P L^3/48EI + (P/2)(1/k_b + 1/k_p)",
+            deflection_under(beam_structure((length,), supports=(bent, bent)), length / 2),
+            P * length**3 / (48 * EI) + 0.5 * P * (1 / 2e8 + 1 / 8e7), 1e-9,
+        )
+    )  # fmt: skip
+    modulus = 3.0e7
+    beta = (modulus / (4 * EI)) ** 0.25
+    half = 6 * math.pi / beta
+    free = Support("free")
+    foundation = beam_structure(
+        (half, half), supports=(free,) * 3, elements=math.ceil(half * beta / 0.1),
+        foundation=(modulus, modulus),
+    )  # fmt: skip
+    cases.append(
+        CaseResult(
+            "structure", "beam on elastic foundation: deflection under P",
+            "P beta / 2k (Hetenyi 1946, Art. 10)",
+            deflection_under(foundation, half), P * beta / (2 * modulus), 1e-5,
+        )
+    )  # fmt: skip
+    rail = Rail(5.46e6, 100.0)
+    approach = 1124.38 * PSI
+    track = Track(rail, 5e7, (approach, approach), (30.0, 30.0), element_length=0.1)
+    beta_rail = (approach / (4 * rail.flexural_rigidity)) ** 0.25
+    cases.append(
+        CaseResult(
+            "structure", "track on an approach (Table 3.9 modulus): rail deflection",
+            "P beta / 2u (Hetenyi 1946, Art. 10)",
+            deflection_under(beam_structure((4.0,), elements=40, track=track), -15.0),
+            P * beta_rail / (2 * approach), 2e-4,
+        )
+    )  # fmt: skip
+    omega1 = (math.pi / 20.0) ** 2 * math.sqrt(2e9 / 8000.0)
+    speed = 0.5 * 2 * (omega1 / (2 * math.pi)) * 20.0
+    dt = (2 * math.pi / omega1) / 400
+    result = crossing(
+        beam_structure(
+            (20.0,), elements=16, flexural_rigidity=2e9, mass_per_length=8000.0, single_beam=True
+        ),
+        moving_forces([P], [], G), speed, dt, GeneralizedAlpha.from_spectral_radius(1.0),
+    )  # fmt: skip
+    ours = result.section(10.0)
+    reference = moving_force_midspan(P, speed, 20.0, 2e9, 8000.0, 0.0, result.time)
+    cases.append(
+        CaseResult(
+            "coupled", "moving force, alpha = 0.5: largest midspan deflection",
+            "Fryba (1999), Ch. 1, 60 modes",
+            float(np.max(ours)), float(np.max(reference)), 2e-3,
+        )
+    )  # fmt: skip
+    if not quick:
+        coarse, fine = refinement_peaks(10), refinement_peaks(40)
+        names = (
+            "peak midspan deflection",
+            "peak contact force (60 Hz)",
+            "peak acceleration (60 Hz)",
+        )
+        for name, a, b, tolerance in zip(names, coarse, fine, (1e-2, 1e-2, 5e-2), strict=True):
+            cases.append(
+                CaseResult(
+                    "convergence", f"286k cars, 14 ft open deck, 45 mph: {name}, 10 -> 40 elements",
+                    "the 40-element value (issue bound)", a, b, tolerance,
+                )
+            )  # fmt: skip
+    return cases
