@@ -15,9 +15,9 @@ import math
 import numpy as np
 import pytest
 
+from railbridge.model.integration import GeneralizedAlpha
 from railbridge.model.loads import moving_forces, sprung_mass
 from railbridge.model.structure import RIGID, Structure
-from railbridge.solve.generalized_alpha import GeneralizedAlpha
 from railbridge.verification.references import moving_force_midspan, sprung_mass_modal
 from railbridge.verification.structures import G as STRUCTURES_G
 from railbridge.verification.structures import beam_structure, crossing, refinement_peaks
@@ -147,3 +147,47 @@ def test_a_step_in_the_rail_is_reported_as_separation() -> None:
         assert bool(separations) is expected
         if expected:
             assert separations[0].position >= 4.0  # at the exit step, not before
+
+
+@pytest.mark.parametrize("case", ["14 ft span", "open-deck trestle", "trestle with track"])
+def test_fast_solver_equals_reference(case: str) -> None:
+    # The fast solver orders the same algebra differently (one factorization and Woodbury's
+    # identity); it must agree with the reference to round-off. Bound: N ε κ(A) of the
+    # reference's effective matrix at t = 0, as for the thesis solvers
+    # (tests/verification/test_fast_solver.py); measured 1e-11 to 1e-10 relative.
+    from dataclasses import replace
+
+    from railbridge.assembly.coupled import couple
+    from railbridge.assembly.structure import build_structure
+    from railbridge.assembly.vehicles import vehicle_blocks
+    from railbridge.model.structure import Rail, Track
+    from railbridge.model.train import Train
+    from railbridge.presets.structures import load_structure
+    from railbridge.solve.coupled_fast import integrate_fast
+    from railbridge.solve.coupled_loop import integrate, step_matrices
+    from railbridge.solve.excitation import tabulate
+    from railbridge.verification.structures import freight_car, open_deck_14ft
+
+    trestle = load_structure("uppal1990-open-deck-trestle")
+    track = Track(Rail(5.46e6, 60.0), 3.3e8, (7.7e6, 7.7e6), (10.0, 10.0), element_length=0.25)
+    structure = {
+        "14 ft span": open_deck_14ft(10),
+        "open-deck trestle": trestle,
+        "trestle with track": replace(trestle, track=track),
+    }[case]
+    train = Train("two cars", (freight_car(), freight_car()), (1.5,))
+    system = couple(build_structure(structure), vehicle_blocks(train, G))
+    shift = 10.0 if structure.track else 0.0
+    system = replace(system, wheels=replace(system.wheels, distance=system.wheels.distance + shift))
+    rule = GeneralizedAlpha.from_spectral_radius(0.8)
+    speed, dt, steps = 20.0, 1e-3, 1200
+    reference = integrate(system, speed, dt, steps, rule)
+    fast = integrate_fast(system, speed, dt, steps, rule)
+    k, c, _ = step_matrices(system, tabulate(system, speed, dt, 0, 1), 0)
+    effective = (
+        system.mass / (rule.beta * dt * dt) + c * rule.gamma / (rule.beta * dt) + k
+    ).toarray()
+    bound = steps * np.finfo(float).eps * np.linalg.cond(effective)
+    for name in ("displacement", "velocity", "acceleration"):
+        a, b = getattr(fast, name), getattr(reference, name)
+        assert np.max(np.abs(a - b)) <= bound * np.max(np.abs(b)), name

@@ -19,8 +19,8 @@ from numpy.typing import NDArray
 from railbridge.assembly.coupled import CoupledSystem
 from railbridge.assembly.structure import Sparse
 from railbridge.errors import SimulationError
+from railbridge.model.integration import GeneralizedAlpha
 from railbridge.solve.excitation import Excitation, tabulate
-from railbridge.solve.generalized_alpha import GeneralizedAlpha
 
 Array = NDArray[np.float64]
 Progress = Callable[[float], None]

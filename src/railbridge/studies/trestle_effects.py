@@ -16,35 +16,30 @@ adding one thing to the one before:
    modulus (Table 3.9) and tied to the chords on the deck, and every bent of the preset a
    pile bent, the end bents included.
 
-The DDF is the largest dynamic midspan deflection of the measured span over the largest
-quasi-static one (the same model's influence line under the static wheel loads: the crawl
-limit), per chord, as D_d / D_crawl of Tables 5.8A and 5.11; the DLF is the largest
-60 Hz-filtered contact force of a wheel within a quarter span of that midspan over its static
-load, per rail, as L_d / L_crawl of Tables 5.7A and 5.10.
+The DDF and DLF are those of :func:`railbridge.results.factors.summarise` at the measured
+span's midspan: dynamic over quasi-static deflection per chord (D_d / D_crawl of Tables 5.8A
+and 5.11), and the 60 Hz-filtered contact force of a wheel near midspan over its static load
+per rail (L_d / L_crawl of Tables 5.7A and 5.10).
 
 Run ``python -m railbridge.studies.trestle_effects`` (about ten minutes on two cores).
 """
 
 from __future__ import annotations
 
-import math
 import sys
 from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.assembly.coupled import couple
-from railbridge.assembly.structure import build_structure, influence_line
-from railbridge.assembly.vehicles import vehicle_blocks
 from railbridge.model import THESIS_GRAVITY
+from railbridge.model.crossing import CrossingScenario
 from railbridge.model.structure import RIGID, Chord, Rail, StringerLine, Structure, Track
 from railbridge.model.train import Train
 from railbridge.presets import load_train
 from railbridge.presets.structures import load_structure
-from railbridge.results.crossing import Crossing, lowpass
-from railbridge.solve.coupled_loop import integrate
-from railbridge.solve.generalized_alpha import GeneralizedAlpha
+from railbridge.results.factors import summarise
+from railbridge.solve.crossing import simulate_crossing
 
 Array = NDArray[np.float64]
 MPH = 0.44704
@@ -102,51 +97,11 @@ def variants(name: str) -> dict[str, Structure]:
     }
 
 
-def measure(structure: Structure, midspan: float, train: Train, mph: float) -> tuple[Array, Array]:
-    """DDF per chord and DLF per rail of ``train`` crossing ``structure`` at ``mph``."""
-    system = couple(build_structure(structure), vehicle_blocks(train, THESIS_GRAVITY))
-    speed = mph * MPH
-    dt = 1e-3
-    start = structure.track.approach_lengths[0] if structure.track else 0.0
-    end = structure.track.approach_lengths[1] if structure.track else 0.0
-    travel = start + structure.length + end + train.length
-    steps = math.ceil(travel / speed / dt)
-    # the train starts with its first axle at the far end of the left approach
-    shifted = replace(
-        system, wheels=replace(system.wheels, distance=system.wheels.distance + start)
-    )
-    result = Crossing(
-        shifted,
-        speed,
-        dt,
-        integrate(shifted, speed, dt, steps, GeneralizedAlpha.from_spectral_radius(0.8)),
-    )
-    positions = shifted.wheels.positions(result.time, speed)
-    grid = np.linspace(-start, structure.length + end, 4001)
-    ddf = np.empty(2)
-    for chord in (1, 2):
-        dynamic = float(np.max(result.section(midspan, chord=chord)))
-        static = np.zeros(result.time.size)
-        for rail in (1, 2):
-            line = influence_line(
-                shifted.structure, midspan, "deflection", grid, rail=rail, chord=chord
-            )
-            chosen = shifted.wheels.rail == rail
-            static += np.sum(
-                np.interp(positions[:, chosen], grid, line, left=0.0, right=0.0)
-                * shifted.wheels.static_load[chosen],
-                axis=1,
-            )
-        ddf[chord - 1] = dynamic / float(np.max(static))
-    force = lowpass(result.contact_force(), dt)
-    quarter = 0.25 * structure.spans[min(1, len(structure.spans) - 1)]
-    near = np.abs(positions - midspan) <= quarter
-    dlf = np.empty(2)
-    for rail in (1, 2):
-        chosen = shifted.wheels.rail == rail
-        ratio = force[:, chosen] / shifted.wheels.static_load[chosen]
-        dlf[rail - 1] = float(np.max(np.where(near[:, chosen], ratio, 0.0)))
-    return ddf, dlf
+def measure(structure: Structure, span: int, train: Train, mph: float) -> tuple[Array, Array]:
+    """DDF per chord and DLF per rail at the midspan of ``span`` (0-based) at ``mph``."""
+    scenario = CrossingScenario(structure, train, mph * MPH, time_step=1e-3, gravity=THESIS_GRAVITY)
+    factors = summarise(simulate_crossing(scenario)).spans[span]
+    return np.asarray(factors.ddf), np.asarray(factors.dlf)
 
 
 def run(speeds: tuple[float, ...] = (10.0, 30.0, 50.0)) -> list[tuple[str, Factors]]:
@@ -155,11 +110,9 @@ def run(speeds: tuple[float, ...] = (10.0, 30.0, 50.0)) -> list[tuple[str, Facto
     rows = []
     for name, (label, index, _) in BRIDGES.items():
         for model, structure in variants(name).items():
-            supports = structure.support_positions
             span = min(index, len(structure.spans) - 1)
-            midspan = 0.5 * (supports[span] + supports[span + 1])
             for mph in speeds:
-                ddf, dlf = measure(structure, midspan, train, mph)
+                ddf, dlf = measure(structure, span, train, mph)
                 factors = Factors(model, mph, (ddf[0], ddf[1]), (dlf[0], dlf[1]))
                 rows.append((label, factors))
                 print(

@@ -21,6 +21,7 @@ from railbridge.assembly.structure import (
     static_displacement,
 )
 from railbridge.assembly.vehicles import vehicle_blocks
+from railbridge.model.integration import GeneralizedAlpha
 from railbridge.model.loads import moving_forces
 from railbridge.model.structure import (
     CONTINUOUS,
@@ -37,7 +38,6 @@ from railbridge.model.train import Train
 from railbridge.model.vehicle import Vehicle
 from railbridge.results.crossing import Crossing, lowpass
 from railbridge.solve.coupled_loop import integrate
-from railbridge.solve.generalized_alpha import GeneralizedAlpha
 from railbridge.verification.cases import CaseResult
 from railbridge.verification.references import moving_force_midspan
 

@@ -1,5 +1,7 @@
 """The generalized-α family of step rules (Chung and Hulbert 1993), with HHT and Newmark.
 
+A frozen description of the rule; the step itself is taken in :mod:`railbridge.solve.coupled_loop`.
+
 Equilibrium is enforced at intermediate instants: for ``M z̈ + C ż + K z = f``,
 
     (1-α_m) M a_{n+1} + α_m M a_n + (1-α_f) g_{n+1} + α_f g_n = (1-α_f) f_{n+1} + α_f f_n,

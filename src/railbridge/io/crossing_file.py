@@ -1,0 +1,134 @@
+"""Scenario files for multi-span structures: a ``[structure]``, a ``[train]`` and a ``[run]``.
+
+::
+
+    [structure]
+    preset = "uppal1990-open-deck-trestle"   # or the whole table (railbridge.io.structure_file)
+    elements_per_span = 16                   # any structure key overrides the preset's
+    [structure.bents]
+    stiffness = "2e8 N/m"                    # tables are merged key by key
+
+    [train]
+    preset = "uppal1990-test-train-2"
+    vehicles = 2                             # keep the first K vehicles (optional)
+
+    [run]
+    speed = "50 mph"
+    time_step = "0.5 ms"                     # default 0.5 ms
+    spectral_radius = 0.8                    # generalized-alpha rho_inf, 0 to 1 (default 0.8)
+    gravity = "386.4 in/s^2"                 # default 9.80665 m/s^2
+    contact_stiffness = "1.5e9 N/m"          # default: Hertz linearised at each wheel's load
+    run_out = "5 m"                          # past the far end (default 0)
+
+Every unknown key is an error naming its path and the keys allowed.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping
+from typing import Any
+
+from railbridge.errors import InputError
+from railbridge.io.structure_file import structure_from_table
+from railbridge.io.units import to_si
+from railbridge.model.crossing import CrossingScenario
+from railbridge.model.integration import GeneralizedAlpha
+from railbridge.model.scenario import STANDARD_GRAVITY
+from railbridge.model.structure import Structure
+from railbridge.model.train import Train
+from railbridge.presets import load_train
+from railbridge.presets.structures import structure_table
+
+SECTIONS = {"structure", "train", "run"}
+TRAIN_KEYS = {"preset", "vehicles"}
+RUN_KEYS = {"speed", "time_step", "spectral_radius", "gravity", "contact_stiffness", "run_out"}
+
+
+def _table(document: Mapping[str, Any], name: str) -> Mapping[str, Any]:
+    value = document.get(name, {})
+    if not isinstance(value, Mapping):
+        raise InputError(name, value, "a table")
+    return value
+
+
+def _unknown(table: Mapping[str, Any], allowed: set[str], where: str) -> None:
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        raise InputError(f"{where}.{unknown[0]}", table[unknown[0]], f"one of {sorted(allowed)}")
+
+
+def _merge(base: dict[str, Any], changes: Mapping[str, Any]) -> dict[str, Any]:
+    """``base`` with ``changes`` applied, tables merged key by key."""
+    merged = copy.deepcopy(base)
+    for key, value in changes.items():
+        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
+            merged[key] = _merge(dict(merged[key]), value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def structure_of(document: Mapping[str, Any]) -> Structure:
+    """The document's structure: a preset with overrides, or a whole table."""
+    table = dict(_table(document, "structure"))
+    if not table:
+        raise InputError("structure", "missing", "a [structure] table (a preset or the spans)")
+    preset = table.pop("preset", None)
+    if preset is not None:
+        if not isinstance(preset, str):
+            raise InputError("structure.preset", preset, "a structure preset name")
+        table = _merge(structure_table(preset), table)
+    return structure_from_table(table)
+
+
+def train_of(document: Mapping[str, Any]) -> Train:
+    """The document's train: a train preset, optionally its first vehicles only."""
+    table = _table(document, "train")
+    _unknown(table, TRAIN_KEYS, "train")
+    name = table.get("preset")
+    if not isinstance(name, str):
+        raise InputError("train.preset", name, "a train preset name (railbridge presets)")
+    train = load_train(name)
+    count = table.get("vehicles")
+    if count is None:
+        return train
+    if isinstance(count, bool) or not isinstance(count, int):
+        raise InputError("train.vehicles", count, "a whole number of vehicles")
+    if not 1 <= count <= len(train.vehicles):
+        raise InputError("train.vehicles", count, f"1 to {len(train.vehicles)}")
+    return train.leading(count)
+
+
+def crossing_from_document(document: Mapping[str, Any]) -> CrossingScenario:
+    """A :class:`~railbridge.model.crossing.CrossingScenario` from a parsed TOML document."""
+    _unknown(document, SECTIONS, "scenario")
+    run = _table(document, "run")
+    _unknown(run, RUN_KEYS, "run")
+    if "speed" not in run:
+        raise InputError("run.speed", "missing", "a speed with a unit, such as '50 mph'")
+    rho = run.get("spectral_radius", 0.8)
+    if isinstance(rho, bool) or not isinstance(rho, int | float):
+        raise InputError("run.spectral_radius", rho, "a number from 0 to 1")
+    try:
+        rule = GeneralizedAlpha.from_spectral_radius(float(rho))
+    except InputError as error:
+        raise error.within("run") from None
+    contact = run.get("contact_stiffness")
+    try:
+        return CrossingScenario(
+            structure=structure_of(document),
+            train=train_of(document),
+            speed=to_si("run.speed", run["speed"], "speed"),
+            time_step=to_si("run.time_step", run.get("time_step", "0.5 ms"), "time"),
+            integrator=rule,
+            gravity=to_si("run.gravity", run.get("gravity", f"{STANDARD_GRAVITY} m/s^2"),
+                          "acceleration"),
+            contact_stiffness=None if contact is None else to_si(
+                "run.contact_stiffness", contact, "stiffness"),
+            run_out=to_si("run.run_out", run.get("run_out", "0 m"), "length"),
+        )  # fmt: skip
+    except InputError as error:
+        if error.field.split(".")[0] in SECTIONS or error.field.startswith("structure"):
+            raise
+        raise error.within("run") from None

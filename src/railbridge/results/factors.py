@@ -1,0 +1,114 @@
+"""Engineering numbers of a crossing: DDF, DLF and accelerations at every span's midspan.
+
+For every span of the structure, at its midspan and for each chord:
+
+* the largest dynamic deflection, and the largest quasi-static one: the same model's
+  influence line under the static wheel loads, ``Σ P_i η(x_i(t))``, the crawl limit; their
+  ratio is the dynamic displacement factor (thesis Section 4.5.3 j; Tables 5.8A, 5.11);
+* the largest low-pass filtered vertical acceleration (the field accelerometers' band);
+
+and for each rail, the largest low-pass filtered contact force of a wheel within a quarter
+span of that midspan, and the largest ratio of a wheel's filtered force there to its static
+load, the dynamic load factor (Tables 5.7A, 5.10). Deflections are totals (the bents'
+settlement included), as the LVDTs under the chords measured them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from railbridge.assembly.structure import influence_line
+from railbridge.results.crossing import DEFAULT_CUTOFF, Crossing, lowpass
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SpanFactors:
+    """The numbers of one span (pairs: chord 1 and 2, or rail 1 and 2; SI units)."""
+
+    span: int
+    midspan_m: float
+    deflection_m: tuple[float, float]
+    static_deflection_m: tuple[float, float]
+    ddf: tuple[float, float]
+    wheel_load_n: tuple[float, float]
+    dlf: tuple[float, float]
+    acceleration_m_s2: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class CrossingSummary:
+    """Every span's :class:`SpanFactors` and the crossing's extremes."""
+
+    spans: tuple[SpanFactors, ...]
+    cutoff_hz: float
+    peak_contact_force_n: float
+    separations: int
+
+    def to_dict(self) -> dict[str, object]:
+        """A JSON-ready dictionary (SI units, the unit in every key)."""
+        return asdict(self)
+
+
+def summarise(crossing: Crossing, cutoff: float = DEFAULT_CUTOFF) -> CrossingSummary:
+    """The :class:`CrossingSummary` of ``crossing`` (module docstring)."""
+    system = crossing.system
+    structure = system.structure.structure
+    wheels = system.wheels
+    dt = crossing.time_step
+    positions = wheels.positions(crossing.time, crossing.speed)
+    force = crossing.contact_force()
+    filtered = lowpass(force, dt, cutoff)
+    track = structure.track
+    start = -track.approach_lengths[0] if track else 0.0
+    end = structure.length + (track.approach_lengths[1] if track else 0.0)
+    grid = np.linspace(start, end, max(2001, int((end - start) / 0.01)))
+    supports = structure.support_positions
+    spans = []
+    for index, length in enumerate(structure.spans):
+        midspan = 0.5 * (supports[index] + supports[index + 1])
+        dynamic, static, acceleration = [], [], []
+        for chord in (1, 2):
+            dynamic.append(float(np.max(crossing.section(midspan, chord=chord))))
+            quasi = np.zeros(crossing.time.size)
+            for rail in (1, 2):
+                line = influence_line(system.structure, midspan, "deflection", grid, rail, chord)
+                chosen = wheels.rail == rail
+                quasi += np.sum(
+                    np.interp(positions[:, chosen], grid, line, left=0.0, right=0.0)
+                    * wheels.static_load[chosen],
+                    axis=1,
+                )
+            static.append(float(np.max(quasi)))
+            history = crossing.section(midspan, chord=chord, kind="acceleration")
+            acceleration.append(float(np.max(np.abs(lowpass(history, dt, cutoff)))))
+        near = np.abs(positions - midspan) <= 0.25 * length
+        loads, factors = [], []
+        for rail in (1, 2):
+            chosen = wheels.rail == rail
+            masked = np.where(near[:, chosen], filtered[:, chosen], -np.inf)
+            loads.append(float(np.max(masked)))
+            factors.append(float(np.max(masked / wheels.static_load[chosen])))
+        spans.append(
+            SpanFactors(
+                span=index + 1,
+                midspan_m=midspan,
+                deflection_m=(dynamic[0], dynamic[1]),
+                static_deflection_m=(static[0], static[1]),
+                ddf=(dynamic[0] / static[0], dynamic[1] / static[1]),
+                wheel_load_n=(loads[0], loads[1]),
+                dlf=(factors[0], factors[1]),
+                acceleration_m_s2=(acceleration[0], acceleration[1]),
+            )
+        )
+    on = (positions >= start) & (positions <= end)
+    return CrossingSummary(
+        spans=tuple(spans),
+        cutoff_hz=cutoff,
+        peak_contact_force_n=float(np.max(np.where(on, force, -np.inf))),
+        separations=len(crossing.separations(force)),
+    )

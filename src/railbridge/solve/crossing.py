@@ -1,0 +1,52 @@
+"""Run a :class:`~railbridge.model.crossing.CrossingScenario`: assemble, couple, integrate."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from railbridge.assembly.coupled import CoupledSystem, couple
+from railbridge.assembly.structure import build_structure
+from railbridge.assembly.vehicles import vehicle_blocks
+from railbridge.errors import InputError
+from railbridge.model.crossing import CrossingScenario
+from railbridge.results.crossing import Crossing
+from railbridge.solve.coupled_fast import integrate_fast
+from railbridge.solve.coupled_loop import Progress, integrate
+
+#: The solvers of a crossing, by name: both consume the same coupled system.
+SOLVERS = {"fast": integrate_fast, "reference": integrate}
+
+
+def coupled_system(scenario: CrossingScenario) -> CoupledSystem:
+    """The coupled system of ``scenario``, its wheels placed so the first axle is at
+    :attr:`~railbridge.model.crossing.CrossingScenario.start` at ``t = 0``."""
+    system = couple(
+        build_structure(scenario.structure),
+        vehicle_blocks(scenario.train, scenario.gravity),
+        scenario.contact_stiffness,
+    )
+    wheels = replace(system.wheels, distance=system.wheels.distance - scenario.start)
+    return replace(system, wheels=wheels)
+
+
+def simulate_crossing(
+    scenario: CrossingScenario, progress: Progress | None = None, solver: str = "fast"
+) -> Crossing:
+    """The crossing of ``scenario``.
+
+    ``solver="fast"`` (:mod:`railbridge.solve.coupled_fast`: one factorization, wheels as a
+    low-rank update) or ``"reference"`` (:mod:`railbridge.solve.coupled_loop`: the full sparse
+    matrix factorized every step); they agree to round-off.
+    """
+    if solver not in SOLVERS:
+        raise InputError("solver", solver, f"one of {', '.join(SOLVERS)}")
+    system = coupled_system(scenario)
+    histories = SOLVERS[solver](
+        system,
+        scenario.speed,
+        scenario.time_step,
+        scenario.step_count,
+        scenario.integrator,
+        progress,
+    )
+    return Crossing(system, scenario.speed, scenario.time_step, histories)
