@@ -18,7 +18,8 @@
     spectral_radius = 0.8                    # generalized-alpha rho_inf, 0 to 1 (default 0.8)
     gravity = "386.4 in/s^2"                 # default 9.80665 m/s^2
     contact_stiffness = "1.5e9 N/m"          # default: Hertz linearised at each wheel's load
-    run_out = "5 m"                          # past the far end (default 0)
+    run_out = "5 m"                          # past the structure's far end (default 0)
+    initial = "static"                       # rest (default) | static: start on the approach
 
 Every unknown key is an error naming its path and the keys allowed.
 """
@@ -42,7 +43,15 @@ from railbridge.presets.structures import structure_table
 
 SECTIONS = {"structure", "train", "run"}
 TRAIN_KEYS = {"preset", "vehicles"}
-RUN_KEYS = {"speed", "time_step", "spectral_radius", "gravity", "contact_stiffness", "run_out"}
+RUN_KEYS = {
+    "speed",
+    "time_step",
+    "spectral_radius",
+    "gravity",
+    "contact_stiffness",
+    "run_out",
+    "initial",
+}
 
 
 def _table(document: Mapping[str, Any], name: str) -> Mapping[str, Any]:
@@ -127,6 +136,7 @@ def crossing_from_document(document: Mapping[str, Any]) -> CrossingScenario:
             contact_stiffness=None if contact is None else to_si(
                 "run.contact_stiffness", contact, "stiffness"),
             run_out=to_si("run.run_out", run.get("run_out", "0 m"), "length"),
+            initial=run.get("initial", "rest"),
         )  # fmt: skip
     except InputError as error:
         if error.field.split(".")[0] in SECTIONS or error.field.startswith("structure"):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 from railbridge.errors import InputError
 from railbridge.model._checks import non_negative, positive
@@ -40,11 +41,15 @@ class CrossingScenario:
         Wheel–rail contact spring (N/m); ``None``: Hertz's law linearised at each wheel's
         static load (:mod:`railbridge.assembly.coupled`).
     run_out:
-        How far past the far end (of the structure, or of its right approach) the last axle
-        runs (m).
-
-    The train starts with its first axle at the near end: ``x = 0``, or the left end of the
-    approach when the structure has a track.
+        How far past the structure's far end the last axle runs (m).
+    initial:
+        ``"rest"``: the train starts with its first axle at the near end (``x = 0``, or the
+        far end of the left approach when the structure has a track), at rest in static
+        equilibrium on rigid track. ``"static"`` (a structure with a track whose left
+        approach is longer than the train by 2 m): the whole train starts on the approach,
+        its first axle 1 m before the bridge, in static equilibrium on the track and moving
+        with it, so that nothing is excited before the bridge (the thesis's cars have no
+        suspension damping, so an entry transient would last the whole crossing).
     """
 
     structure: Structure
@@ -55,6 +60,7 @@ class CrossingScenario:
     gravity: float = STANDARD_GRAVITY
     contact_stiffness: float | None = None
     run_out: float = 0.0
+    initial: Literal["rest", "static"] = "rest"
 
     def __post_init__(self) -> None:
         speed = positive("speed", self.speed)
@@ -65,11 +71,26 @@ class CrossingScenario:
         non_negative("run_out", self.run_out)
         if self.contact_stiffness is not None:
             positive("contact_stiffness", self.contact_stiffness)
+        if self.initial not in ("rest", "static"):
+            raise InputError("initial", self.initial, "'rest' or 'static'")
+        if self.initial == "static":
+            track = self.structure.track
+            needed = self.train.length + 2.0
+            if track is None:
+                raise InputError("initial", self.initial, "'rest' for a structure without track")
+            if track.approach_lengths[0] < needed:
+                raise InputError(
+                    "structure.track.approach_lengths[0]",
+                    track.approach_lengths[0],
+                    f"at least the train's length + 2 m ({needed:.1f} m) for initial = 'static'",
+                )
 
     @property
     def start(self) -> float:
         """``x`` of the first axle at ``t = 0``."""
         track = self.structure.track
+        if self.initial == "static":
+            return -1.0
         return -track.approach_lengths[0] if track is not None else 0.0
 
     @property
@@ -80,6 +101,6 @@ class CrossingScenario:
 
     @property
     def step_count(self) -> int:
-        """Steps until the last axle is ``run_out`` past :attr:`end`."""
-        travel = self.end - self.start + self.train.length + self.run_out
+        """Steps until the last axle is ``run_out`` past the structure's far end."""
+        travel = self.structure.length - self.start + self.train.length + self.run_out
         return max(1, round(travel / self.speed / self.time_step))

@@ -49,6 +49,7 @@ def integrate_fast(
     steps: int,
     rule: GeneralizedAlpha,
     progress: Progress | None = None,
+    initial: tuple[Array, Array] | None = None,
 ) -> Histories:
     """Integrate ``steps`` steps from rest (as :func:`~railbridge.solve.coupled_loop.integrate`)."""
     n = system.size
@@ -146,7 +147,8 @@ def integrate_fast(
         return index[coupled], weight[coupled], load
 
     index, weight, load = step_tables(0)
-    u, v = np.zeros(n), np.zeros(n)
+    u, v = (np.zeros(n), np.zeros(n)) if initial is None else (initial[0].copy(), initial[1].copy())
+    z[0], zdot[0] = u, v
     a = initial_acceleration(mass, load - internal_force(u, v, index, weight))
     zddot[0] = a
     internal = internal_force(u, v, index, weight)

@@ -95,8 +95,13 @@ def integrate(
     steps: int,
     rule: GeneralizedAlpha,
     progress: Progress | None = None,
+    initial: tuple[Array, Array] | None = None,
 ) -> Histories:
-    """Integrate ``steps`` steps from rest in static equilibrium (module docstring)."""
+    """Integrate ``steps`` steps (module docstring).
+
+    From rest in static equilibrium on rigid track, or from ``initial`` (displacement,
+    velocity), e.g. :func:`static_start`; the initial acceleration is that of equilibrium.
+    """
     n = system.size
     dt = time_step
     am, af, beta, gamma = rule.alpha_m, rule.alpha_f, rule.beta, rule.gamma
@@ -110,7 +115,8 @@ def integrate(
 
     excitation = tabulate(system, speed, dt, 0, min(CHUNK, steps + 1))
     stiffness, damping, load = step_matrices(system, excitation, 0)
-    u, v = np.zeros(n), np.zeros(n)
+    u, v = (np.zeros(n), np.zeros(n)) if initial is None else (initial[0].copy(), initial[1].copy())
+    z[0], zdot[0] = u, v
     a = initial_acceleration(mass, load - stiffness @ u - damping @ v)
     zddot[0] = a
     internal = stiffness @ u + damping @ v
@@ -150,6 +156,23 @@ def integrate(
             progress(step / steps)
     time = np.asarray(np.arange(steps + 1) * dt, dtype=np.float64)
     return Histories(time, z, zdot, zddot)
+
+
+def static_start(system: CoupledSystem, speed: float, time_step: float) -> tuple[Array, Array]:
+    """The static solution under the train at ``t = 0``, and its rate as the train moves.
+
+    ``K(0) z₀ = f(0)`` with the wheels where they are at ``t = 0``; the velocity is the
+    difference quotient of the static solutions at ``t = 0`` and ``t = Δt``, the quasi-static
+    motion of a train that has been moving at ``speed`` on the track before, so that a
+    start on a uniform approach excites (almost) nothing.
+    """
+    solutions = []
+    table = tabulate(system, speed, time_step, 0, 2)
+    for row in (0, 1):
+        stiffness, _, load = step_matrices(system, table, row)
+        solutions.append(scipy.sparse.linalg.spsolve(stiffness.tocsc(), load))
+    z0 = np.asarray(solutions[0], dtype=np.float64)
+    return z0, np.asarray((solutions[1] - solutions[0]) / time_step, dtype=np.float64)
 
 
 def initial_acceleration(mass: Sparse, force: Array) -> Array:

@@ -11,7 +11,7 @@ from railbridge.errors import InputError
 from railbridge.model.crossing import CrossingScenario
 from railbridge.results.crossing import Crossing
 from railbridge.solve.coupled_fast import integrate_fast
-from railbridge.solve.coupled_loop import Progress, integrate
+from railbridge.solve.coupled_loop import Progress, integrate, static_start
 
 #: The solvers of a crossing, by name: both consume the same coupled system.
 SOLVERS = {"fast": integrate_fast, "reference": integrate}
@@ -41,6 +41,9 @@ def simulate_crossing(
     if solver not in SOLVERS:
         raise InputError("solver", solver, f"one of {', '.join(SOLVERS)}")
     system = coupled_system(scenario)
+    initial = None
+    if scenario.initial == "static":
+        initial = static_start(system, scenario.speed, scenario.time_step)
     histories = SOLVERS[solver](
         system,
         scenario.speed,
@@ -48,5 +51,6 @@ def simulate_crossing(
         scenario.step_count,
         scenario.integrator,
         progress,
+        initial,
     )
     return Crossing(system, scenario.speed, scenario.time_step, histories)

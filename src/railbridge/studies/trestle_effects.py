@@ -12,9 +12,11 @@ adding one thing to the one before:
    sized to the measured rigid-body movement (Table 5.4), and rigid abutments: without rails
    across it, a flexible end bent would be a step in the rail where rigid ground meets the
    chord (an impact of ~2,500 kN at 10 mph through a 1.5 GN/m contact);
-4. ``+ approach track``: the rails modelled over 20 m approaches on the measured track
-   modulus (Table 3.9) and tied to the chords on the deck, and every bent of the preset a
-   pile bent, the end bents included.
+4. ``+ approach track``: the rails modelled over approaches on the measured track modulus
+   (Table 3.9), each 3 m longer than the train, and tied to the chords on the deck, every
+   bent of the preset a pile bent, the end bents included; the train starts on the left
+   approach in static equilibrium (``initial = "static"``), since the thesis's cars have
+   undamped suspensions and would carry an entry transient over the whole bridge.
 
 The DDF and DLF are those of :func:`railbridge.results.factors.summarise` at the measured
 span's midspan: dynamic over quasi-static deflection per chord (D_d / D_crawl of Tables 5.8A
@@ -70,6 +72,7 @@ def variants(name: str) -> dict[str, Structure]:
     """The four models of the bridge ``name`` (module docstring)."""
     _, index, modulus = BRIDGES[name]
     trestle = load_structure(name)
+    approach = load_train("uppal1990-test-train-2").length + 3.0
     chord = trestle.chords[0]
     rigidity = sum(line.flexural_rigidity[index] for line in chord.lines)
     single_chord = Chord((StringerLine((rigidity,), ()),), (chord.mass_per_length[index],))
@@ -86,7 +89,7 @@ def variants(name: str) -> dict[str, Structure]:
         rail=RAIL,
         deck_stiffness=DECK_STIFFNESS[name],
         approach_modulus=(modulus * PSI, modulus * PSI),
-        approach_lengths=(20.0, 20.0),
+        approach_lengths=(approach, approach),
         element_length=0.25,
     )
     return {
@@ -99,7 +102,14 @@ def variants(name: str) -> dict[str, Structure]:
 
 def measure(structure: Structure, span: int, train: Train, mph: float) -> tuple[Array, Array]:
     """DDF per chord and DLF per rail at the midspan of ``span`` (0-based) at ``mph``."""
-    scenario = CrossingScenario(structure, train, mph * MPH, time_step=1e-3, gravity=THESIS_GRAVITY)
+    scenario = CrossingScenario(
+        structure,
+        train,
+        mph * MPH,
+        time_step=1e-3,
+        gravity=THESIS_GRAVITY,
+        initial="static" if structure.track is not None else "rest",
+    )
     factors = summarise(simulate_crossing(scenario)).spans[span]
     return np.asarray(factors.ddf), np.asarray(factors.dlf)
 
