@@ -191,3 +191,58 @@ def test_fast_solver_equals_reference(case: str) -> None:
     for name in ("displacement", "velocity", "acceleration"):
         a, b = getattr(fast, name), getattr(reference, name)
         assert np.max(np.abs(a - b)) <= bound * np.max(np.abs(b)), name
+
+
+def frybas_moments(force: float, speed: float, x: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Bending moment at ``x`` of the undamped beam under one force, Frýba's series (1999,
+    Ch. 1): ``M = EI Σ q_j (jπ/L)² sin(jπx/L)`` with each ``q_j`` in closed form (the
+    modal solutions of railbridge.verification.references), 200 modes."""
+    from railbridge.verification.references import _forced_mode, _free_mode
+
+    moment = np.zeros((t.size, x.size))
+    exit_time = LENGTH / speed
+    inside, after = t <= exit_time, t > exit_time
+    for j in range(1, 201):
+        omega = (j * math.pi / LENGTH) ** 2 * math.sqrt(EI / MASS)
+        modal_force = 2.0 * force / (MASS * LENGTH)
+        frequency = j * math.pi * speed / LENGTH
+        q = np.zeros_like(t)
+        q[inside] = _forced_mode(omega, 0.0, modal_force, frequency, t[inside])[0]
+        q_exit, dq_exit = _forced_mode(omega, 0.0, modal_force, frequency, np.array([exit_time]))
+        q[after] = _free_mode(omega, 0.0, q_exit[0], dq_exit[0], t[after] - exit_time)
+        curvature = (j * math.pi / LENGTH) ** 2 * np.sin(j * math.pi * x / LENGTH)
+        moment += EI * q[:, None] * curvature[None, :]
+    return moment
+
+
+def test_moment_envelope_converges_to_frybas_series() -> None:
+    # α = 0.1. The moment envelope at seven sections against Frýba's modal series of the
+    # moment (200 modes: truncation < 1e-3 of the peak, the terms falling as 1/j²). The
+    # moment of a Hermite element is its curvature, linear within the element, so near a
+    # moving point load it converges slowly: measured 3.6 %, 1.8 %, 0.7 % of the peak with
+    # 16, 32, 64 elements (Δt = T₁/400). Asserted: the error falls with each refinement
+    # and is below 1 % at 64 elements. The envelope's midspan value equals the maximum of
+    # section() (the same histories).
+    force = 100e3
+    omega1 = (math.pi / LENGTH) ** 2 * math.sqrt(EI / MASS)
+    speed = 0.1 * 2 * (omega1 / (2 * math.pi)) * LENGTH
+    dt = (2 * math.pi / omega1) / 400
+    x = np.linspace(LENGTH / 8, 7 * LENGTH / 8, 7)
+    errors = []
+    for elements in (16, 32, 64):
+        result = crossing(beam(elements), moving_forces([force], [], G), speed, dt,
+                          GeneralizedAlpha.from_spectral_radius(1.0))  # fmt: skip
+        _, least, largest = result.envelope(x, "moment")
+        reference = frybas_moments(force, speed, x, result.time)
+        peak = float(np.max(reference))
+        errors.append(
+            max(
+                float(np.max(np.abs(largest - reference.max(axis=0)))),
+                float(np.max(np.abs(least - reference.min(axis=0)))),
+            )
+            / peak
+        )
+    assert errors[0] > errors[1] > errors[2], errors
+    assert errors[2] < 1e-2, errors
+    midspan = result.section(LENGTH / 2, "moment")
+    assert largest[3] == pytest.approx(float(np.max(midspan)), rel=1e-12)

@@ -346,3 +346,24 @@ def test_track_reciprocity() -> None:
         return float(np.sum(weight[0] * u[index[0]]))
 
     assert deflection(a, 1, b, 2) == pytest.approx(deflection(b, 2, a, 1), rel=1e-9)
+
+
+def test_modes_command_matches_the_simple_span(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    # railbridge modes on a simple-span structure file: f₁ = (π/L)² √(EI/m) / 2π (Clough &
+    # Penzien Eq. 18-26); 16 elements: 1.0e-6 error (fourth order, measured above): 1e-5.
+    import json
+
+    from railbridge.cli.main import main
+
+    file = tmp_path / "span.toml"
+    file.write_text(
+        'name = "span"\nspans = ["4 m"]\nelements_per_span = 16\nchord_spacing = "1.5 m"\n'
+        'rail_offsets = ["0 m", "1.5 m"]\n[chord]\nflexural_rigidity = "2e7 N*m^2"\n'
+        'mass_per_length = "600 kg/m"\n',
+        encoding="utf-8",
+    )
+    assert main(["modes", str(file), "--count", "2", "--json"]) == 0
+    modes = json.loads(capsys.readouterr().out)["modes"]
+    expected = (math.pi / 4.0) ** 2 * math.sqrt(2e7 / 600.0) / (2 * math.pi)
+    assert modes[0]["frequency_hz"] == pytest.approx(expected, rel=1e-5)
+    assert main(["modes", "no-such-structure"]) == 2

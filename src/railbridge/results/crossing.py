@@ -98,6 +98,38 @@ class Crossing:
             )
         return force
 
+    def envelope(
+        self,
+        positions: NDArray[np.float64] | None = None,
+        quantity: str = "moment",
+        chord: int = 1,
+        kind: str = "displacement",
+    ) -> tuple[Array, Array, Array]:
+        """The least and largest value of ``quantity`` over the crossing at every section.
+
+        ``positions`` default to every node of the chords. Returns ``(positions, least,
+        largest)``; e.g. ``envelope(quantity="moment")`` is the bending-moment envelope of
+        chord 1 (N·m, sagging positive) along the whole structure.
+        """
+        if chord not in (1, 2):
+            raise InputError("chord", chord, "1 or 2")
+        structure = self.system.structure
+        x = structure.mesh.node_positions if positions is None else np.asarray(positions)
+        length = structure.structure.length
+        if np.any((x < 0.0) | (x > length)):
+            raise InputError("positions", "outside", f"sections from 0 to {length:g} m")
+        shares = np.tile([1.0, 0.0] if chord == 1 else [0.0, 1.0], (x.size, 1))
+        index, weight = structure.weights(x, shares, quantity)
+        values = getattr(self.histories, kind)
+        least = np.full(x.size, np.inf)
+        largest = np.full(x.size, -np.inf)
+        for first in range(0, values.shape[0], CHUNK):
+            block = values[first : first + CHUNK]
+            history = np.einsum("tsp,sp->ts", block[:, index], weight)
+            least = np.minimum(least, history.min(axis=0))
+            largest = np.maximum(largest, history.max(axis=0))
+        return np.asarray(x, dtype=float), least, largest
+
     def separations(self, force: Array | None = None) -> list[Separation]:
         """Every interval in which a wheel's contact force is negative: the contact spring
         pulls, so the wheel would really have left the rail (the linear contact does not

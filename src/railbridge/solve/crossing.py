@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 from railbridge.assembly.coupled import CoupledSystem, couple
@@ -17,9 +18,35 @@ from railbridge.solve.coupled_loop import Progress, integrate, static_start
 SOLVERS = {"fast": integrate_fast, "reference": integrate}
 
 
+def check_mesh(scenario: CrossingScenario) -> None:
+    """Refuse elements longer than the shortest axle spacing of the train: two axles in one
+    element would be spread by one cubic, which cannot show the span between them."""
+    structure = scenario.structure
+    spacings = [
+        a - b
+        for vehicle in scenario.train.vehicles
+        for a, b in zip(vehicle.axle_offsets, vehicle.axle_offsets[1:], strict=False)
+    ]
+    if not spacings:
+        return
+    shortest = min(spacings)
+    for index, (length, count) in enumerate(
+        zip(structure.spans, structure.elements_per_span, strict=True)
+    ):
+        if length / count > shortest:
+            needed = math.ceil(length / shortest)
+            raise InputError(
+                f"structure.elements_per_span[{index}]",
+                count,
+                f"at least {needed}: elements no longer than the train's shortest axle "
+                f"spacing ({shortest:.3f} m)",
+            )
+
+
 def coupled_system(scenario: CrossingScenario) -> CoupledSystem:
     """The coupled system of ``scenario``, its wheels placed so the first axle is at
     :attr:`~railbridge.model.crossing.CrossingScenario.start` at ``t = 0``."""
+    check_mesh(scenario)
     system = couple(
         build_structure(scenario.structure),
         vehicle_blocks(scenario.train, scenario.gravity),
