@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from railbridge.cli.main import main
+from railbridge.model import THESIS_GRAVITY
 from railbridge.results.describe import railbridge_version
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -67,12 +68,13 @@ def test_run_json_has_the_summary_keys(capsys: pytest.CaptureFixture[str]) -> No
     assert scenario["train"]["name"] == "uppal1990-test-train-2"
     assert (scenario["train"]["vehicles"], scenario["train"]["axles"]) == (4, 16)
     # The defaults of the scenario format (docs/scenario-format.md): 1 ms, Newmark's average
-    # acceleration (beta 1/4, gamma 1/2), standard gravity, the preset's ten segments.
+    # acceleration (beta 1/4, gamma 1/2), the thesis presets' g (386.4 in/s^2, thesis
+    # Appendix data cards), the preset's ten segments.
     assert scenario["time_step_s"] == 0.001
     assert scenario["segments"] == 10
     assert scenario["integrator"] == {"method": "newmark", "beta": 0.25, "gamma": 0.5}
     assert scenario["fidelity"] == "physical"
-    assert scenario["gravity_m_s2"] == 9.80665
+    assert scenario["gravity_m_s2"] == pytest.approx(THESIS_GRAVITY, rel=1e-15)
     assert scenario["solver"] == "fast"
     assert scenario["steps"] == data["steps"]
     assert data["railbridge_version"] == railbridge_version()

@@ -190,10 +190,10 @@ def handle(arguments: argparse.Namespace) -> int:
     if arguments.scenario and "structure" in read_scenario_file(arguments.scenario):
         return run_structure(arguments)
     scenario = scenario_from_arguments(arguments)
-    print_default_notes(arguments)
     quiet = arguments.quiet or arguments.json
     progress = None if quiet else _Progress(sys.stderr.isatty())
     response = simulate(scenario, progress=progress, solver=arguments.solver)
+    print_default_notes(arguments)  # after the run, so that bad input stays one line
     summary = response.summary()
     for line in (*summary.warnings, *summary.lift_off):
         print(f"railbridge: warning: {line}", file=sys.stderr)
