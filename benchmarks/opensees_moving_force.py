@@ -20,6 +20,30 @@ from railbridge.solve.simulate import simulate
 from railbridge.verification import cases
 from railbridge.verification.references import moving_force_midspan
 
+#: What to do when OpenSeesPy's compiled library cannot be loaded: it needs the system's
+#: reference BLAS and LAPACK (``libblas.so.3``, ``liblapack.so.3``), which pip does not install.
+SYSTEM_LIBRARIES_HINT = "on Debian/Ubuntu: apt-get install libblas3 liblapack3"
+
+
+def unavailable() -> str | None:
+    """Why OpenSeesPy cannot be used here, in one line with what to do; None if it can.
+
+    OpenSeesPy wraps the real error of its compiled library (e.g. ``libblas.so.3: cannot open
+    shared object file``) in a generic RuntimeError, so the innermost error is the reason.
+    """
+    try:
+        import openseespy.opensees  # noqa: F401
+    except ModuleNotFoundError as error:
+        if error.name is not None and error.name.split(".")[0] == "openseespy":
+            return 'openseespy is not installed; python -m pip install ".[bench]"'
+        return f"{error}; {SYSTEM_LIBRARIES_HINT}"
+    except Exception as error:  # OpenSeesPy raises RuntimeError for a library it cannot load
+        innermost: BaseException = error
+        while (inner := innermost.__cause__ or innermost.__context__) is not None:
+            innermost = inner
+        return f"{innermost}; {SYSTEM_LIBRARIES_HINT}"
+    return None
+
 
 def _problem(alpha: float = 0.5) -> tuple[float, float, int]:
     omega1 = (np.pi / cases.LENGTH) ** 2 * np.sqrt(cases.EI / cases.MASS)

@@ -2,14 +2,17 @@
 
 Run from the repository root (after ``pip install ".[bench]"``)::
 
-    python benchmarks/run.py            # all cases
+    python benchmarks/run.py            # all cases, then the start-up times
     python benchmarks/run.py --quick    # fewer, shorter cases
+    python benchmarks/run.py --startup  # only the start-up times (benchmarks/startup.py)
 
 For each case it prints the wall time of the fast solver, its time per step, and the ratio of
 the reference solver's time per step (the listing's re-form-and-solve loop, timed in the same
 run) to the fast solver's. A long reference run is timed on a prefix of its steps (the column
 ``ref steps``) and compared per step; everything else is timed whole. The first call of each
 compiled kernel is made before timing (compilation is cached on disk after the first run).
+The OpenSeesPy comparison is skipped, with one line saying why and what to do, when OpenSeesPy
+is not installed or cannot load the system libraries it needs.
 """
 
 from __future__ import annotations
@@ -97,7 +100,15 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer and shorter cases")
     parser.add_argument("--no-opensees", action="store_true", help="skip the OpenSeesPy case")
+    parser.add_argument(
+        "--startup", action="store_true", help="only the start-up times of the command"
+    )
     arguments = parser.parse_args(argv)
+    import startup
+
+    startup_repeat = 3 if arguments.quick else 7
+    if arguments.startup:
+        return startup.main(["--repeat", str(startup_repeat)])
     quick = arguments.quick
     repeat = 1 if quick else 3
     s2 = load_span("uppal1990-open-deck-s2")
@@ -139,17 +150,19 @@ def main(argv: list[str] | None = None) -> int:
     total = sweep_time("uppal1990-open-deck-s2", speeds)
     print(f"\nspeed sweep, {len(speeds)} speeds from 1 to 100 mph (fast): {total:.2f} s")
     if not arguments.no_opensees:
-        try:
-            from opensees_moving_force import compare
-        except ImportError as error:  # pragma: no cover - optional
-            print(f"\nOpenSeesPy comparison skipped: {error}")
-        else:
+        from opensees_moving_force import compare, unavailable
+
+        reason = unavailable()
+        if reason is None:
             compare(quick=quick)
+        else:
+            print(f"\nskipping the OpenSeesPy comparison: {reason}")
     per_step = [row["fast_us_per_step"] for row in rows if "segments" in str(row["case"])]
     print(f"\nfast us/step over 40, 100, 400 segments: {[round(float(x), 1) for x in per_step]}")
     vehicles = [row["fast_us_per_step"] for row in rows if "vehicles" in str(row["case"])]
     print(f"fast us/step over 4, 20, 100 vehicles: {[round(float(x), 1) for x in vehicles]}")
-    return 0
+    print()
+    return startup.main(["--repeat", str(startup_repeat)])
 
 
 if __name__ == "__main__":

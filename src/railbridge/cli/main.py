@@ -1,50 +1,178 @@
-"""The ``railbridge`` command: wiring only (parse, call the library, print or write)."""
+"""The ``railbridge`` command: wiring only (parse, call the library, print or write).
+
+Start-up time matters here: sweeps and scripts start the command many times. The sub-commands
+are therefore listed in a static table (:data:`COMMANDS`) with their one-line help, and only
+the module of the sub-command that is given on the command line is imported (it then adds its
+own parser). ``railbridge --help`` and ``railbridge --version`` import no sub-command module,
+and neither NumPy nor anything else of the numerical stack.
+"""
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, NoReturn
 
-from railbridge.errors import RailbridgeError
+PROGRAM = "railbridge"
+DESCRIPTION = "Dynamic response of railway bridges to trains crossing them (after Uppal, 1990)."
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with one sub-command per module."""
-    from railbridge.cli import (
-        field_command,
-        presets_command,
-        reproduce_command,
-        run_command,
-        sweep_command,
-        verify_command,
-    )
+@dataclass(frozen=True)
+class Command:
+    """One sub-command: its name, the module that registers its parser, its one-line help.
 
-    parser = argparse.ArgumentParser(
-        prog="railbridge",
-        description="Dynamic response of railway bridges to trains crossing them "
-        "(after Uppal, 1990).",
+    The help is what the module's ``register`` gives its parser; it is repeated here so that
+    ``railbridge --help`` can list every command without importing them
+    (``tests/cli/test_startup.py`` checks that the two agree).
+    """
+
+    name: str
+    module: str
+    help: str
+
+
+COMMANDS: tuple[Command, ...] = (
+    Command(
+        "presets",
+        "railbridge.cli.presets_command",
+        "list the preset trains and bridge spans",
+    ),
+    Command("run", "railbridge.cli.run_command", "run one train crossing"),
+    Command(
+        "reproduce",
+        "railbridge.cli.reproduce_command",
+        "rerun thesis Tables 4.3, 4.3A, 4.4, 4.5, 4.6, 4.7 and 4.8",
+    ),
+    Command(
+        "sweep",
+        "railbridge.cli.sweep_command",
+        "run a grid of scenarios (speed, damping, vehicles, ...) into one table",
+    ),
+    Command(
+        "verify",
+        "railbridge.cli.verify_command",
+        "run the verification suite (closed forms, converged references, invariants)",
+    ),
+    Command(
+        "field",
+        "railbridge.cli.field_command",
+        "field tests of thesis Chapters 3 and 5: tables, records, reduction",
+    ),
+)
+
+
+def version() -> str:
+    """The installed distribution's version, or the package's ``__version__`` when railbridge
+    runs from a source tree that is not installed."""
+    from importlib import metadata
+
+    try:
+        return metadata.version("railbridge")
+    except metadata.PackageNotFoundError:
+        from railbridge import __version__
+
+        return __version__
+
+
+class _VersionAction(argparse.Action):
+    """``--version``: print ``railbridge X.Y.Z`` and stop (the version is looked up only when
+    asked for, so that other command lines do not pay for the metadata look-up)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: Any) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> NoReturn:
+        print(f"{PROGRAM} {version()}")
+        parser.exit()
+
+
+def _top_parser() -> tuple[argparse.ArgumentParser, Any]:
+    """The program's parser and its (still empty) group of sub-command parsers."""
+    parser = argparse.ArgumentParser(prog=PROGRAM, description=DESCRIPTION)
+    parser.add_argument(
+        "--version", action=_VersionAction, help="print the version of railbridge and exit"
     )
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (
-        presets_command,
-        run_command,
-        reproduce_command,
-        sweep_command,
-        verify_command,
-        field_command,
-    ):
-        module.register(commands)
+    return parser, commands
+
+
+def _register(commands: Any, command: Command) -> None:
+    """Import ``command``'s module and let it add its parser."""
+    _import_pint_without_dask()
+    importlib.import_module(command.module).register(commands)
+
+
+def _import_pint_without_dask() -> None:
+    """Import pint with Dask hidden from it, unless either is imported already.
+
+    When Dask is installed (``railbridge[sweep]``), importing pint imports ``dask.base`` (and
+    with it Jinja2, psutil, ...) to support Dask arrays of quantities, which railbridge never
+    makes: about 0.1 s, a fifth of the time a whole ``railbridge run`` may take. For the
+    import, ``sys.modules["dask"]`` is set to None, so that pint finds no Dask; it is removed
+    again straight after, and Dask itself (the sweeps' ``--scheduler``) imports as usual. This
+    is done here, in the command's own process, and never by the library, whose users' pint
+    must keep its Dask support.
+    """
+    if "pint" in sys.modules or "dask" in sys.modules:
+        return
+    sys.modules["dask"] = None  # type: ignore[assignment]
+    try:
+        import pint  # noqa: F401
+    except ImportError:  # pint is a dependency; its absence is reported where it is used
+        pass
+    finally:
+        del sys.modules["dask"]
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser with one sub-command per entry of :data:`COMMANDS`.
+
+    With ``only`` (a command name), only that command's module is imported and registers its
+    full parser; the others are listed by name and help only. Without it, every module is
+    imported (the full parser, e.g. for documentation or tests).
+    """
+    parser, commands = _top_parser()
+    for command in COMMANDS:
+        if only is None or command.name == only:
+            _register(commands, command)
+        else:
+            commands.add_parser(command.name, help=command.help, add_help=False)
     return parser
+
+
+def _command_name(argv: Sequence[str]) -> str:
+    """The sub-command named in ``argv``, or ``""`` when there is none (e.g. ``--help``).
+
+    The program itself takes no option with a value, so the first word that does not start
+    with ``-`` is the command.
+    """
+    for word in argv:
+        if word == "--":
+            break
+        if not word.startswith("-"):
+            return word
+    return ""
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line ``argv`` (without the program name); return the exit code."""
-    parser = build_parser()
+    words = list(argv) if argv is not None else sys.argv[1:]
+    parser = build_parser(only=_command_name(words))
     try:
-        arguments = parser.parse_args(list(argv) if argv is not None else None)
+        arguments = parser.parse_args(words)
     except SystemExit as stop:
         return int(stop.code) if isinstance(stop.code, int) else 2
+    from railbridge.errors import RailbridgeError
+
     try:
         return int(arguments.handler(arguments))
     except RailbridgeError as error:

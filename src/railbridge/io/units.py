@@ -69,8 +69,23 @@ EXAMPLES: dict[str, str] = {
 
 @lru_cache(maxsize=1)
 def registry() -> pint.UnitRegistry:  # type: ignore[type-arg]
-    """The one unit registry railbridge uses."""
-    return pint.UnitRegistry()
+    """The one unit registry railbridge uses: built once per process, and across processes
+    loaded from pint's disk cache.
+
+    Parsing pint's definition file takes a few tenths of a second at every process start (a
+    sweep's workers and every script pay it); from the cache, a few hundredths. The cache is
+    ``railbridge/pint`` in the user's cache folder (``$XDG_CACHE_HOME``, by default
+    ``~/.cache``, on Linux). It is only a speed-up: when it cannot be used (no platformdirs,
+    a folder that cannot be created or written, a damaged or half-written file), the registry
+    is built without it.
+    """
+    try:
+        import platformdirs  # installed with pint >= 0.24, which uses it for the same purpose
+
+        folder = platformdirs.user_cache_path("railbridge", appauthor=False) / "pint"
+        return pint.UnitRegistry(cache_folder=folder)
+    except Exception:  # any failure of the cache: build the registry without it
+        return pint.UnitRegistry()
 
 
 def to_si(field: str, value: Any, dimension: str) -> float:

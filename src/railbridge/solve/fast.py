@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+import sys
+from collections.abc import Callable, Sequence
 from functools import lru_cache
 from typing import Any
 
@@ -810,6 +811,7 @@ def run_fast(form: Any, progress: Progress | None = None, steps: int | None = No
 
         legacy: Response = run_fast_legacy(form, progress, steps)
         return legacy
+    announce_compilation((_rule_vectors, _band_cholesky, _physical_chunk))
     begin = prepare(form, steps)
     scenario, system, steps = begin.scenario, begin.system, begin.steps
     span, wheels, s = system.span, system.wheels, system.span_dofs
@@ -914,3 +916,36 @@ def raise_nonfinite(row: Array, time: float) -> None:
         f"the solution became non-finite at t = {time:.6g} s in degree of freedom {bad}; "
         "reduce the time step or check the input"
     )
+
+
+COMPILING = "railbridge: compiling the solver (first run only, ~20 s)..."
+
+#: Whether this process has said :data:`COMPILING` (it is said once at most).
+_announced: list[bool] = []
+
+
+def announce_compilation(kernels: Sequence[Any]) -> None:
+    """Say :data:`COMPILING` on stderr, once per process, when numba will compile ``kernels``
+    instead of loading them from its on-disk cache: the first run after installing (or after
+    the solver's source changed) is otherwise silent for tens of seconds. Nothing is said once
+    they are cached, nor when their state cannot be told."""
+    if _announced or all(_is_cached(kernel) for kernel in kernels):
+        return
+    _announced.append(True)
+    print(COMPILING, file=sys.stderr, flush=True)
+
+
+def _is_cached(kernel: Any) -> bool:
+    """Whether ``kernel`` (a numba dispatcher made with ``cache=True``) is compiled in this
+    process already, or has an entry in numba's cache index that is fresh for its source file.
+
+    The index (``<module>.<function>-<line>.py311.nbi``, in ``__pycache__`` beside the module
+    or in numba's user-wide cache folder when that is not writable) is a few hundred bytes, so
+    this costs well under a millisecond. It uses numba's cache internals: if they change, the
+    answer is True (rather say nothing than a false notice at every run)."""
+    try:
+        if kernel.signatures:
+            return True
+        return bool(kernel._cache._cache_file._load_index())
+    except Exception:
+        return True

@@ -26,6 +26,7 @@ from railbridge.solve.fast import (
     _rule_update,
     _rule_vectors,
     _wheel_geometry,
+    announce_compilation,
     prepare,
     raise_nonfinite,
 )
@@ -268,6 +269,7 @@ def _legacy_chunk(
 
 def run_fast_legacy(form: Any, progress: Progress | None = None, steps: int | None = None) -> Any:
     """Run a :class:`~railbridge.solve.legacy.Dytmopn1990Formulation` with the dense kernel."""
+    announce_compilation((_rule_vectors, _legacy_chunk))
     begin = prepare(form, steps)
     scenario, system, steps = begin.scenario, begin.system, begin.steps
     span, wheels = system.span, system.wheels
