@@ -221,3 +221,26 @@ def test_compile_notice_reads_numbas_cache_index(tmp_path: Path) -> None:
         assert done.returncode == 0, done.stderr
         answers.append(done.stdout.strip())
     assert answers == ["False True", "True True"]
+
+
+@pytest.mark.parametrize(("argv", "code"), [(["--version"], 0), (["no-such-command"], 2)])
+def test_entry_point_exit_code_output_and_atexit(argv: list[str], code: int) -> None:
+    """The console script skips the interpreter's teardown (os._exit) but keeps its exit code,
+    flushes what it printed into a pipe, and still runs the atexit functions."""
+    script = (
+        "import atexit, sys\n"
+        "atexit.register(lambda: print('atexit ran'))\n"
+        f"sys.argv = ['railbridge', *{argv!r}]\n"
+        "from railbridge.cli.main import entry_point\n"
+        "entry_point()\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], cwd=ROOT, capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == code
+    lines = done.stdout.splitlines()
+    assert lines[-1] == "atexit ran"
+    if code == 0:
+        assert lines[0] == f"railbridge {cli.version()}"
+    else:
+        assert "invalid choice" in done.stderr

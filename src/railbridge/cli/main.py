@@ -165,12 +165,22 @@ def _command_name(argv: Sequence[str]) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line ``argv`` (without the program name); return the exit code."""
-    words = list(argv) if argv is not None else sys.argv[1:]
+    parsed = _parse(list(argv) if argv is not None else sys.argv[1:])
+    return parsed if isinstance(parsed, int) else _handle(parsed)
+
+
+def _parse(words: list[str]) -> argparse.Namespace | int:
+    """The parsed command line, or the exit code when parsing ended the command (``--help``,
+    ``--version``, a usage error)."""
     parser = build_parser(only=_command_name(words))
     try:
-        arguments = parser.parse_args(words)
+        return parser.parse_args(words)
     except SystemExit as stop:
         return int(stop.code) if isinstance(stop.code, int) else 2
+
+
+def _handle(arguments: argparse.Namespace) -> int:
+    """Run the parsed command; its exit code, with railbridge's errors as one line."""
     from railbridge.errors import RailbridgeError
 
     try:
@@ -187,5 +197,57 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def entry_point() -> None:
-    """Console-script entry point."""
-    sys.exit(main())
+    """Console-script entry point: :func:`main`, with the start-up kept short (see
+    :func:`_parse_frozen` and :func:`_leave`)."""
+    parsed = _parse_frozen(sys.argv[1:])
+    _leave(parsed if isinstance(parsed, int) else _handle(parsed))
+
+
+def _parse_frozen(words: list[str]) -> argparse.Namespace | int:
+    """:func:`_parse` with Python's cyclic garbage collector paused, then told to leave alone
+    everything imported so far.
+
+    Importing NumPy, SciPy, pint and numba creates hundreds of thousands of objects that live
+    as long as the process; the collector would scan them again and again while they are
+    created (0.1 to 0.3 s of a 50 mph run, measured with ``gc.callbacks``) and in every full
+    collection after. :func:`gc.freeze` moves them out of its reach; what the command creates
+    afterwards is collected as usual, with the youngest generation collected every 50,000
+    new objects instead of 700 (a few megabytes at most; a 50 mph run then spends 0.02 s
+    instead of 0.07 s in 190 collections). Only the console script does this: a program that
+    calls :func:`main` keeps its collector as it set it.
+    """
+    import gc
+
+    gc.disable()
+    try:
+        return _parse(words)
+    finally:
+        gc.freeze()
+        gc.set_threshold(50_000, *gc.get_threshold()[1:])
+        gc.enable()
+
+
+def _leave(code: int) -> NoReturn:
+    """End the process with ``code`` as soon as the command's work is done.
+
+    Python's own shutdown frees every object of every imported module one by one; with NumPy,
+    SciPy, numba and pint loaded that takes about as long as a whole 50 mph run (measured with
+    ``benchmarks/startup.py``), and nothing of it is needed by a process that ends. So the
+    ``atexit`` functions are run (multiprocessing's, logging's, ...), the standard streams
+    flushed, and the process ended with :func:`os._exit`. Files are all closed by then
+    (railbridge writes them in ``with`` blocks). When another thread is still running, the
+    usual shutdown (which waits for it) is kept.
+    """
+    import atexit
+    import contextlib
+    import os
+    import threading
+
+    if threading.active_count() > 1:
+        sys.exit(code)
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        # a closed stream, or a reader that went away: nothing more can be said to it
+        with contextlib.suppress(OSError, ValueError):
+            stream.flush()
+    os._exit(code)
