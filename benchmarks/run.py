@@ -12,7 +12,8 @@ run) to the fast solver's. A long reference run is timed on a prefix of its step
 ``ref steps``) and compared per step; everything else is timed whole. The first call of each
 compiled kernel is made before timing (compilation is cached on disk after the first run).
 The OpenSeesPy comparison is skipped, with one line saying why and what to do, when OpenSeesPy
-is not installed or cannot load the system libraries it needs.
+is not installed or cannot load the system libraries it needs. The start-up times and their
+targets are those of ``benchmarks/startup.py``; the exit code is 1 when one is missed.
 """
 
 from __future__ import annotations
@@ -106,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
     arguments = parser.parse_args(argv)
     import startup
 
-    startup_repeat = 3 if arguments.quick else 7
+    startup_repeat = 5 if arguments.quick else 7
     if arguments.startup:
         return startup.main(["--repeat", str(startup_repeat)])
     quick = arguments.quick

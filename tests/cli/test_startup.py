@@ -77,7 +77,8 @@ def test_command_table_matches_the_modules_parsers() -> None:
         action for action in parser._actions if isinstance(action, argparse._SubParsersAction)
     )
     registered = {action.dest: action.help for action in subparsers._choices_actions}
-    assert registered == {command.name: command.help for command in COMMANDS}
+    table = {command.name: command.help for command in COMMANDS}
+    assert registered == table, "update COMMANDS in src/railbridge/cli/main.py"
 
 
 def test_only_the_given_command_is_imported() -> None:
