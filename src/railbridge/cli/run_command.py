@@ -66,7 +66,7 @@ def register(commands: Any) -> None:
         help="write every time history to FILE (.csv, or .parquet with pyarrow), one row per "
         "instant, SI units in the column names (e.g. chord1_node5_displacement_m)",
     )
-    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    parser.add_argument("--quiet", action="store_true", help="no progress or notes on stderr")
     parser.set_defaults(handler=handle)
 
 
@@ -193,7 +193,8 @@ def handle(arguments: argparse.Namespace) -> int:
     quiet = arguments.quiet or arguments.json
     progress = None if quiet else _Progress(sys.stderr.isatty())
     response = simulate(scenario, progress=progress, solver=arguments.solver)
-    print_default_notes(arguments)  # after the run, so that bad input stays one line
+    if not arguments.quiet:
+        print_default_notes(arguments)  # after the run, so that bad input stays one line
     summary = response.summary()
     for line in (*summary.warnings, *summary.lift_off):
         print(f"railbridge: warning: {line}", file=sys.stderr)
