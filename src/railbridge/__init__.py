@@ -26,7 +26,7 @@ if TYPE_CHECKING:
         VehicleState,
     )
     from railbridge.results import Response
-    from railbridge.solve import simulate
+    from railbridge.solve.simulate import simulate
 
 __version__ = "0.1.0"
 

@@ -195,24 +195,32 @@ def handle(arguments: argparse.Namespace) -> int:
     """List presets, or show one."""
     if arguments.presets_action == "show":
         return _show(arguments.name, arguments.json)
+    from railbridge.presets.structures import structure_presets, structure_table
+
     presets = list_presets()
     facts = {preset.name: _facts(preset) for preset in presets}
+    structures = structure_presets()
     if arguments.json:
-        print(
-            json.dumps(
-                [
-                    {
-                        "name": p.name,
-                        "kind": p.kind,
-                        "description": p.description,
-                        "source": p.source,
-                        "summary": facts[p.name],
-                    }
-                    for p in presets
-                ],
-                indent=2,
-            )
-        )
+        listed: list[dict[str, Any]] = [
+            {
+                "name": p.name,
+                "kind": p.kind,
+                "description": p.description,
+                "source": p.source,
+                "summary": facts[p.name],
+            }
+            for p in presets
+        ]
+        listed += [
+            {
+                "name": name,
+                "kind": "structure",
+                "description": description,
+                "source": structure_table(name).get("source", ""),
+            }
+            for name, description in structures.items()
+        ]
+        print(json.dumps(listed, indent=2))
         return 0
     for kind, title in (("bridge", "Bridge spans"), ("train", "Trains")):
         print(f"{title}:")
@@ -220,5 +228,8 @@ def handle(arguments: argparse.Namespace) -> int:
             if preset.kind == kind:
                 print(f"  {preset.name:42s} {preset.description}")
                 print(f"  {'':42s} [{_facts_text(preset, facts[preset.name])}]")
+    print("Multi-span structures (railbridge run with a [structure], railbridge modes):")
+    for name, description in structures.items():
+        print(f"  {name:42s} {description}")
     print("\n'railbridge presets show NAME' prints every value of a preset and its source.")
     return 0
