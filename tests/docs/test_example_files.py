@@ -11,8 +11,10 @@ from pathlib import Path
 
 import pytest
 
+from railbridge.io.crossing_file import crossing_from_document
 from railbridge.io.scenario_file import read_scenario_file, scenario_from_document
 from railbridge.model import Scenario
+from railbridge.solve.crossing import check_mesh
 from railbridge.studies.sweep import case_document, grid_cases
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -26,6 +28,10 @@ def test_there_are_example_files() -> None:
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda path: path.stem)
 def test_example_file_builds_its_scenarios(path: Path) -> None:
     document = read_scenario_file(path)
+    if "structure" in document:  # a multi-span crossing (docs/structures.md)
+        scenario = crossing_from_document(document)
+        check_mesh(scenario)
+        return
     grid = document.pop("grid", None)
     if grid is None:
         assert isinstance(scenario_from_document(document), Scenario)

@@ -349,6 +349,13 @@ def scenario_from_document(document: Mapping[str, Any]) -> Scenario:
         raise InputError("scenario", document, "a table")
     for key in document:
         if key not in SECTIONS:
+            if key == "structure":
+                raise InputError(
+                    key,
+                    "(a multi-span structure)",
+                    "a [bridge] span here: a [structure] scenario runs with 'railbridge run "
+                    "FILE' (docs/structures.md), not in this command",
+                )
             raise InputError(key, document[key], f"one of the sections {sorted(SECTIONS)}")
     span = _span(document)
     run = _section(document, "run")

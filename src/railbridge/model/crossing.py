@@ -8,12 +8,9 @@ from typing import Literal
 from railbridge.errors import InputError
 from railbridge.model._checks import non_negative, positive
 from railbridge.model.integration import GeneralizedAlpha
-from railbridge.model.scenario import STANDARD_GRAVITY
+from railbridge.model.scenario import MAX_SPEED, MIN_SPEED, STANDARD_GRAVITY
 from railbridge.model.structure import Structure
 from railbridge.model.train import Train
-
-#: The highest speed accepted (m/s), 150 m/s = 335 mph: above any train on a timber trestle.
-SPEED_LIMIT = 150.0
 
 
 def _default_rule() -> GeneralizedAlpha:
@@ -64,8 +61,10 @@ class CrossingScenario:
 
     def __post_init__(self) -> None:
         speed = positive("speed", self.speed)
-        if speed > SPEED_LIMIT:
-            raise InputError("speed", self.speed, f"a speed up to {SPEED_LIMIT} m/s (335 mph)")
+        if not MIN_SPEED <= speed <= MAX_SPEED:
+            raise InputError(
+                "speed", self.speed, f"a speed from {MIN_SPEED:g} to {MAX_SPEED:g} m/s (358 mph)"
+            )
         positive("time_step", self.time_step)
         positive("gravity", self.gravity)
         non_negative("run_out", self.run_out)

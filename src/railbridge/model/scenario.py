@@ -22,6 +22,9 @@ STANDARD_GRAVITY = 9.80665
 #: Highest train speed accepted (m/s): 576 km/h (358 mph), just above the fastest any wheeled
 #: train has run (574.8 km/h, 2007). Faster is a unit slip (``5000 mph``), not a train.
 MAX_SPEED = 160.0
+#: Lowest train speed accepted (m/s), 0.01 m/s (0.02 mph, a fiftieth of the thesis's crawl
+#: speed): slower, a run takes millions of steps; the crawl limit is the static analysis.
+MIN_SPEED = 0.01
 
 
 @dataclass(frozen=True)
@@ -151,6 +154,13 @@ class Scenario:
                 "speed",
                 self.speed,
                 f"at most {MAX_SPEED:g} m/s (576 km/h, 358 mph: faster than any train has run)",
+            )
+        if self.speed < MIN_SPEED:
+            raise InputError(
+                "speed",
+                self.speed,
+                f"at least {MIN_SPEED:g} m/s (0.02 mph); the crawl limit is the static "
+                "influence-line response (railbridge field static, Response.static_displacement)",
             )
         positive("time_step", self.time_step)
         positive("gravity", self.gravity)

@@ -270,7 +270,8 @@ def one_line(error: BaseException) -> str:
 def run_case(planned: PlannedCase) -> dict[str, Any]:
     """Run one case and return its row; any exception becomes a row with ``error`` set.
 
-    Pairs of the summary become two columns ``NAME_1`` and ``NAME_2`` (rail or chord 1 and 2).
+    Pairs of the summary become two columns ``NAME_1`` and ``NAME_2`` (rail or chord 1 and 2);
+    a single beam's one value stays one column ``NAME``.
     """
     from railbridge.solve.simulate import simulate
 
@@ -281,8 +282,11 @@ def run_case(planned: PlannedCase) -> dict[str, Any]:
         row["error"] = one_line(error)
         return row
     for key, value in summary.to_dict().items():
-        if isinstance(value, list) and len(value) == 2 and key not in ("warnings", "lift_off"):
+        texts = ("warnings", "lift_off", "notes")
+        if isinstance(value, list) and len(value) == 2 and key not in texts:
             row[f"{key}_1"], row[f"{key}_2"] = value
+        elif isinstance(value, list) and len(value) == 1 and key not in texts:
+            row[key] = value[0]
         elif isinstance(value, list):
             row[key] = "; ".join(str(item) for item in value)
         else:
