@@ -39,3 +39,16 @@ def integer_at_least(field: str, value: int, minimum: int) -> int:
     if value < minimum:
         raise InputError(field, value, f"a whole number of at least {minimum}")
     return value
+
+
+def check_rail_offsets(offsets: tuple[float, ...], spacing: float) -> tuple[float, float]:
+    """``(d_n, d_f)``: two distances of the rails from chord 1, each from 0 to ``spacing``
+    (Eq. 4.14), as floats."""
+    values = tuple(offsets)
+    if len(values) != 2:
+        raise InputError("rail_offsets", values, "two distances (rail 1, rail 2)")
+    for index, offset in enumerate(values):
+        value = finite(f"rail_offsets[{index}]", offset)
+        if not 0.0 <= value <= spacing:
+            raise InputError(f"rail_offsets[{index}]", offset, f"a distance from 0 to {spacing} m")
+    return float(values[0]), float(values[1])

@@ -13,7 +13,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 from railbridge.errors import InputError
-from railbridge.model._checks import finite, integer_at_least, non_negative, positive
+from railbridge.model._checks import (
+    check_rail_offsets,
+    integer_at_least,
+    non_negative,
+    positive,
+)
 
 DeckType = Literal["open", "ballast"]
 
@@ -75,18 +80,9 @@ class Span:
         if ratio >= 1.0:
             raise InputError("damping_ratio", self.damping_ratio, "a fraction below 1")
         spacing = positive("chord_spacing", self.chord_spacing)
-        offsets = tuple(self.rail_offsets)
-        if len(offsets) != 2:
-            raise InputError("rail_offsets", offsets, "two distances (rail 1, rail 2)")
-        for index, offset in enumerate(offsets):
-            value = finite(f"rail_offsets[{index}]", offset)
-            if not 0.0 <= value <= spacing:
-                raise InputError(
-                    f"rail_offsets[{index}]", offset, f"a distance from 0 to {spacing} m"
-                )
+        object.__setattr__(self, "rail_offsets", check_rail_offsets(self.rail_offsets, spacing))
         if self.deck not in ("open", "ballast"):
             raise InputError("deck", self.deck, "'open' or 'ballast'")
-        object.__setattr__(self, "rail_offsets", (float(offsets[0]), float(offsets[1])))
 
     @property
     def segment_length(self) -> float:

@@ -26,7 +26,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 from railbridge.errors import InputError
-from railbridge.model._checks import finite, integer_at_least, non_negative, positive
+from railbridge.model._checks import (
+    check_rail_offsets,
+    integer_at_least,
+    non_negative,
+    positive,
+)
 
 JointKind = Literal["continuous", "hinge", "spring"]
 SupportKind = Literal["rigid", "spring", "pile-bent", "free"]
@@ -292,16 +297,7 @@ class Structure:
             integer_at_least(f"elements_per_span[{index}]", count, 1)
         object.__setattr__(self, "elements_per_span", counts)
         spacing = positive("chord_spacing", self.chord_spacing)
-        offsets = tuple(self.rail_offsets)
-        if len(offsets) != 2:
-            raise InputError("rail_offsets", offsets, "two distances (rail 1, rail 2)")
-        for index, offset in enumerate(offsets):
-            value = finite(f"rail_offsets[{index}]", offset)
-            if not 0.0 <= value <= spacing:
-                raise InputError(
-                    f"rail_offsets[{index}]", offset, f"a distance from 0 to {spacing} m"
-                )
-        object.__setattr__(self, "rail_offsets", (float(offsets[0]), float(offsets[1])))
+        object.__setattr__(self, "rail_offsets", check_rail_offsets(self.rail_offsets, spacing))
         if self.mass_model not in ("consistent", "lumped"):
             raise InputError("mass_model", self.mass_model, "'consistent' or 'lumped'")
         ratio = non_negative("damping_ratio", self.damping_ratio)

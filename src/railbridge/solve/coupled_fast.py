@@ -21,6 +21,8 @@ combined with the step's weights, and one small dense solve of the wheels' ``S``
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 import scipy.linalg
 import scipy.linalg.lapack
@@ -32,6 +34,7 @@ from railbridge.assembly.coupled import CoupledSystem
 from railbridge.model.integration import GeneralizedAlpha
 from railbridge.solve.coupled_loop import (
     CHUNK,
+    AlphaStep,
     Histories,
     Progress,
     check_finite,
@@ -55,10 +58,8 @@ def integrate_fast(
     n = system.size
     s = system.structure_size
     dt = time_step
-    am, af, beta, gamma = rule.alpha_m, rule.alpha_f, rule.beta, rule.gamma
-    cm = (1.0 - am) / (beta * dt * dt)
-    cc = (1.0 - af) * gamma / (beta * dt)
-    ck = 1.0 - af
+    alpha = AlphaStep(rule, dt)
+    cm, cc, ck = alpha.coefficients
     wheels = system.wheels
     coupled = np.flatnonzero(wheels.dof >= 0)
     wheel_dof = wheels.dof[coupled]
@@ -160,19 +161,13 @@ def integrate_fast(
             excitation = tabulate(system, speed, dt, step, min(CHUNK, steps + 1 - step))
             row = 0
         index, weight, new_load = step_tables(row)
-        history = gamma / (beta * dt) * u - (1.0 - gamma / beta) * v
-        history -= dt * (1.0 - 0.5 * gamma / beta) * a
-        rhs = (
-            (1.0 - af) * new_load
-            + af * load
-            - af * internal
-            - am * (mass @ a)
-            + (1.0 - am) * (mass @ ((u + dt * v) / (beta * dt * dt) + (0.5 / beta - 1.0) * a))
-            + (1.0 - af) * damping_product(history, index, weight)
-        )
+        state = (u, v, a)
+        rhs = alpha.rhs(
+            mass.dot, partial(damping_product, index=index, weight=weight), state,
+            (load, new_load), internal,
+        )  # fmt: skip
         u_new = solve(rhs, index, weight)
-        a_new = (u_new - u - dt * v) / (beta * dt * dt) - (0.5 / beta - 1.0) * a
-        v = v + dt * ((1.0 - gamma) * a + gamma * a_new)
+        v, a_new = alpha.update(u_new, state)
         u, a, load = u_new, a_new, new_load
         internal = internal_force(u, v, index, weight)
         check_finite(system, u, step * dt, limit)

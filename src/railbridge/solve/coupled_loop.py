@@ -39,6 +39,61 @@ class Histories:
     acceleration: Array
 
 
+@dataclass(frozen=True)
+class AlphaStep:
+    """One generalized-α step of length ``Δt`` (:mod:`railbridge.model.integration`), in the
+    form both solvers use: the effective matrix ``c_m M + c_c C + c_k K`` of ``z_{n+1}``, its
+    right-hand side, and the update of velocity and acceleration."""
+
+    rule: GeneralizedAlpha
+    time_step: float
+
+    @property
+    def coefficients(self) -> tuple[float, float, float]:
+        """``(c_m, c_c, c_k) = ((1-α_m)/(βΔt²), (1-α_f)γ/(βΔt), 1-α_f)``."""
+        r, dt = self.rule, self.time_step
+        return (
+            (1.0 - r.alpha_m) / (r.beta * dt * dt),
+            (1.0 - r.alpha_f) * r.gamma / (r.beta * dt),
+            1.0 - r.alpha_f,
+        )
+
+    def rhs(
+        self,
+        mass: Callable[[Array], Array],
+        damping: Callable[[Array], Array],
+        state: tuple[Array, Array, Array],
+        loads: tuple[Array, Array],
+        internal: Array,
+    ) -> Array:
+        """The right-hand side for ``z_{n+1}``: ``mass``/``damping`` multiply by the step's
+        ``M`` and ``C``; ``state`` is ``(z, ż, z̈)`` at ``n``, ``loads`` ``(f_n, f_{n+1})``,
+        ``internal`` ``K_n z_n + C_n ż_n``."""
+        r, dt = self.rule, self.time_step
+        am, af, beta, gamma = r.alpha_m, r.alpha_f, r.beta, r.gamma
+        u, v, a = state
+        load, new_load = loads
+        history = gamma / (beta * dt) * u - (1.0 - gamma / beta) * v
+        history = history - dt * (1.0 - 0.5 * gamma / beta) * a
+        inertia = (u + dt * v) / (beta * dt * dt) + (0.5 / beta - 1.0) * a
+        return np.asarray(
+            (1.0 - af) * new_load
+            + af * load
+            - af * internal
+            - am * mass(a)
+            + (1.0 - am) * mass(inertia)
+            + (1.0 - af) * damping(history),
+            dtype=np.float64,
+        )
+
+    def update(self, new: Array, state: tuple[Array, Array, Array]) -> tuple[Array, Array]:
+        """``(ż_{n+1}, z̈_{n+1})`` from Newmark's relations, given ``z_{n+1}``."""
+        r, dt = self.rule, self.time_step
+        u, v, a = state
+        a_new = (new - u - dt * v) / (r.beta * dt * dt) - (0.5 / r.beta - 1.0) * a
+        return v + dt * ((1.0 - r.gamma) * a + r.gamma * a_new), a_new
+
+
 def wheel_terms(
     system: CoupledSystem, index: NDArray[np.int_], weight: Array, coefficient: Array
 ) -> Sparse:
@@ -104,10 +159,8 @@ def integrate(
     """
     n = system.size
     dt = time_step
-    am, af, beta, gamma = rule.alpha_m, rule.alpha_f, rule.beta, rule.gamma
-    cm = (1.0 - am) / (beta * dt * dt)
-    cc = (1.0 - af) * gamma / (beta * dt)
-    ck = 1.0 - af
+    alpha = AlphaStep(rule, dt)
+    cm, cc, ck = alpha.coefficients
     mass = system.mass
     z = np.zeros((steps + 1, n))
     zdot = np.zeros_like(z)
@@ -129,25 +182,10 @@ def integrate(
             row = 0
         stiffness, damping, new_load = step_matrices(system, excitation, row)
         effective = (cm * mass + cc * damping + ck * stiffness).tocsc()
-        rhs = (
-            (1.0 - af) * new_load
-            + af * load
-            - af * internal
-            - am * (mass @ a)
-            + (1.0 - am) * (mass @ ((u + dt * v) / (beta * dt * dt) + (0.5 / beta - 1.0) * a))
-            + (1.0 - af)
-            * (
-                damping
-                @ (
-                    gamma / (beta * dt) * u
-                    - (1.0 - gamma / beta) * v
-                    - dt * (1.0 - 0.5 * gamma / beta) * a
-                )
-            )
-        )
+        state = (u, v, a)
+        rhs = alpha.rhs(mass.dot, damping.dot, state, (load, new_load), internal)
         u_new = scipy.sparse.linalg.splu(effective).solve(rhs)
-        a_new = (u_new - u - dt * v) / (beta * dt * dt) - (0.5 / beta - 1.0) * a
-        v = v + dt * ((1.0 - gamma) * a + gamma * a_new)
+        v, a_new = alpha.update(u_new, state)
         u, a, load = u_new, a_new, new_load
         internal = stiffness @ u + damping @ v
         check_finite(system, u, step * dt, limit)
