@@ -198,7 +198,9 @@ def handle(arguments: argparse.Namespace) -> int:
     summary = response.summary()
     for line in (*summary.warnings, *summary.lift_off):
         print(f"railbridge: warning: {line}", file=sys.stderr)
-    record = scenario_record(scenario, solver=arguments.solver)
+    # the scenario's record (presets' descriptions, version) only where it is written
+    wanted = arguments.json or histories is not None
+    record = scenario_record(scenario, solver=arguments.solver) if wanted else {}
     written: list[str] = []
     if plot is not None:
         response.plot(plot)
