@@ -25,7 +25,7 @@ from railbridge.model.train import Train
 from railbridge.presets.structures import structure_table
 from railbridge.solve.coupled_fast import integrate_fast
 from railbridge.solve.coupled_loop import integrate
-from railbridge.solve.crossing import coupled_system
+from railbridge.solve.crossing import coupled_system, simulate_crossing
 from railbridge.verification.structures import freight_car
 
 MPH = 0.44704
@@ -69,20 +69,31 @@ def main(argv: list[str] | None = None) -> int:
     scenario = trestle(10, 60.0)
     system = coupled_system(scenario)
     total = scenario.step_count
-    fast_setup, fast_step = per_step(integrate_fast, scenario, 200 if quick else 1000)
+    simulate_crossing(trestle(1, 20.0))  # load the compiled kernel before timing
+    wholes = []
+    for _ in range(1 if quick else 3):
+        start = time.perf_counter()
+        simulate_crossing(scenario)
+        wholes.append(time.perf_counter() - start)
+    wholes.sort()
     ref_setup, ref_step = per_step(integrate, scenario, 50 if quick else 200)
+    fast_step = wholes[len(wholes) // 2] / total
     print("multi-span benchmarks; ratio = reference / fast per step")
     print(
         f"10 x 14 ft trestle, lapped stringers, pile bents, 2 x 60 m approaches, 10 x 286k at "
         f"40 mph: {system.size} DOFs, {total} steps of 1 ms"
     )
     print(
-        f"  fast:      {fast_step * 1e6:8.0f} us/step, set-up {fast_setup:.2f} s, whole run "
-        f"{fast_setup + fast_step * total:.1f} s"
+        f"  fast, whole runs: {', '.join(f'{t:.2f}' for t in wholes)} s (target < 5 s); "
+        f"{fast_step * 1e6:.0f} us/step over the whole run"
     )
     print(
-        f"  reference: {ref_step * 1e6:8.0f} us/step, set-up {ref_setup:.2f} s, whole run "
-        f"{ref_setup + ref_step * total:.1f} s   ratio {ref_step / fast_step:.1f}"
+        f"  reference: {ref_step * 1e6:8.0f} us/step on the first {50 if quick else 200} steps, "
+        f"whole run about {ref_setup + ref_step * total:.0f} s"
+    )
+    print(
+        f"  ratio (reference's first steps / fast's whole-run mean, which has more wheels on "
+        f"the track): {ref_step / fast_step:.1f}"
     )
     print("fast solver per step against spans (20 m approaches):")
     for spans in (1, 5, 10) if quick else (1, 5, 10, 20, 40):

@@ -14,24 +14,28 @@ Woodbury identity (Golub and Van Loan, *Matrix Computations*, 4th ed., 2013, Sec
 
     A⁻¹ b = A₀⁻¹ b - A₀⁻¹ G S⁻¹ Gᵀ A₀⁻¹ b,     S = D⁻¹ + Gᵀ A₀⁻¹ G,
 
-needs per step one solve with the constant factor of the structure's block, the columns of
-``A₀⁻¹`` at the degrees of freedom a wheel can touch (the rails, or the chords; computed once)
-combined with the step's weights, and one small dense solve of the wheels' ``S``.
+needs per step two solves with the constant factor of the structure's block (``A₀⁻¹ b``, and
+``A₀⁻¹ N c`` for the correction), the block of ``A₀⁻¹`` between the degrees of freedom a wheel
+can touch (the rails, or the chords; computed once) combined with the step's weights into
+``S``, and one small dense (Cholesky) solve of ``S``.
 """
 
 from __future__ import annotations
 
-from functools import partial
+from typing import Any
 
 import numpy as np
 import scipy.linalg
 import scipy.linalg.lapack
 import scipy.sparse
+import scipy.sparse.csgraph
 import scipy.sparse.linalg
 from numpy.typing import NDArray
 
 from railbridge.assembly.coupled import CoupledSystem
+from railbridge.errors import SimulationError
 from railbridge.model.integration import GeneralizedAlpha
+from railbridge.solve.coupled_kernel import Band, Constants, Csr, State, advance
 from railbridge.solve.coupled_loop import (
     CHUNK,
     AlphaStep,
@@ -43,6 +47,43 @@ from railbridge.solve.coupled_loop import (
 from railbridge.solve.excitation import tabulate
 
 Array = NDArray[np.float64]
+
+
+class BandedCholesky:
+    """``A⁻¹ b`` for a sparse symmetric positive definite ``A``, by LAPACK's banded Cholesky
+    (``dpbtrf``/``dpbtrs``) in reverse Cuthill–McKee order (SciPy's ``csgraph``), which makes
+    the beams, rails, decks and bents of a structure a narrow band. A band wider than a
+    quarter of the matrix falls back to SuperLU."""
+
+    def __init__(self, permutation: NDArray[np.int_], factor: Any, sparse: Any) -> None:
+        self.permutation = permutation
+        self.factor = factor
+        self.sparse = sparse
+
+    @classmethod
+    def of(cls, matrix: Any) -> BandedCholesky:
+        """Factorize ``matrix`` (sparse, symmetric positive definite)."""
+        csr = scipy.sparse.csr_matrix(matrix)
+        order = scipy.sparse.csgraph.reverse_cuthill_mckee(csr, symmetric_mode=True)
+        permuted = csr[order][:, order].tocoo()
+        width = int(np.max(np.abs(permuted.row - permuted.col))) if permuted.nnz else 0
+        if width > csr.shape[0] // 4:
+            return cls(order, None, scipy.sparse.linalg.splu(csr.tocsc()))
+        band = np.zeros((width + 1, csr.shape[0]))
+        lower = permuted.row >= permuted.col
+        rows, cols = permuted.row[lower], permuted.col[lower]
+        np.add.at(band, (rows - cols, cols), permuted.data[lower])
+        return cls(order, scipy.linalg.cholesky_banded(band, lower=True), None)
+
+    def solve(self, rhs: Array) -> Array:
+        """``A⁻¹ rhs`` (``rhs`` a vector or a matrix of columns)."""
+        if self.sparse is not None:
+            return np.asarray(self.sparse.solve(rhs), dtype=np.float64)
+        out = np.empty_like(rhs, dtype=np.float64)
+        out[self.permutation] = scipy.linalg.cho_solve_banded(
+            (self.factor, True), rhs[self.permutation], check_finite=False
+        )
+        return out
 
 
 def integrate_fast(
@@ -74,10 +115,10 @@ def integrate_fast(
     damping0 = (system.damping - contact_c).tocsr()
     mass = system.mass.tocsr()
     base = (cm * mass + cc * damping0 + ck * stiffness0).tocsr()
-    structure_factor = scipy.sparse.linalg.splu(base[:s, :s].tocsc())
+    structure_factor = BandedCholesky.of(base[:s, :s])
     vehicle_inverse = scipy.linalg.inv(base[s:, s:].toarray())
 
-    # Columns of A0⁻¹ at every structure DOF a wheel can touch (once).
+    # The degrees of freedom a wheel can touch: the rails, or the chords without a track.
     touchable = np.unique(
         system.structure.rail_element_dofs[system.structure.rail_element_dofs >= 0]
         if system.structure.structure.track is not None
@@ -87,34 +128,14 @@ def integrate_fast(
     position[touchable] = np.arange(touchable.size)
     unit = np.zeros((s, touchable.size + 1))
     unit[touchable, np.arange(touchable.size)] = 1.0
-    # the last column stays zero: padding entries of the weight tables (weight 0) point at it
-    columns = structure_factor.solve(unit)  # (s, touchable + 1)
+    # A0⁻¹ between the touchable degrees of freedom only (the rows of the solve at them), and
+    # a zero last row and column that padding entries of the weight tables (weight 0) point at
+    touch = np.zeros((touchable.size + 1, touchable.size + 1))
+    touch[:-1, :] = structure_factor.solve(unit)[touchable]
     position[position < 0] = touchable.size
     local_wheel = wheel_dof - s
     vehicle_columns = -vehicle_inverse[:, local_wheel]  # A_v⁻¹ (-e_w), (n_v, w)
     vehicle_block = -vehicle_columns[local_wheel, :]  # e_wᵀ A_v⁻¹ e_w, (w, w)
-
-    def solve(rhs: Array, index: NDArray[np.int_], weight: Array) -> Array:
-        """``A⁻¹ rhs`` for the step whose wheels have ``index``/``weight`` (Woodbury)."""
-        x = np.empty(n)
-        x[:s] = structure_factor.solve(rhs[:s])
-        x[s:] = vehicle_inverse @ rhs[s:]
-        g_x = np.sum(weight * x[index], axis=1) - x[wheel_dof]  # Gᵀ A0⁻¹ rhs
-        schur = np.diag(d_inverse) + vehicle_block  # S = D⁻¹ + Gᵀ A0⁻¹ G
-        active = np.flatnonzero(np.any(weight != 0.0, axis=1))
-        if active.size:
-            w = weight[active]
-            # structure rows of A0⁻¹ G for the wheels on the structure: (s, active)
-            spread = np.einsum("swp,wp->sw", columns[:, position[index[active]]], w)
-            schur[np.ix_(active, active)] += np.einsum("wp,wpv->wv", w, spread[index[active]])
-        # S is symmetric positive definite (D > 0, A0 too): Cholesky, LAPACK dposv
-        _, correction, info = scipy.linalg.lapack.dposv(schur, g_x, lower=1)
-        if info != 0:
-            correction = np.linalg.solve(schur, g_x)
-        if active.size:
-            x[:s] -= spread @ correction[active]
-        x[s:] -= vehicle_columns @ correction
-        return x
 
     def internal_force(u: Array, v: Array, index: NDArray[np.int_], weight: Array) -> Array:
         """``K u + C v`` with the step's contact terms (``K₀ + G k_c Gᵀ``, likewise ``C``)."""
@@ -126,53 +147,85 @@ def integrate_fast(
         np.add.at(force, wheel_dof, -contact)
         return force
 
-    def damping_product(x: Array, index: NDArray[np.int_], weight: Array) -> Array:
-        """``C x`` with the step's contact dashpots."""
-        product = np.asarray(damping0 @ x, dtype=np.float64)
-        if np.any(c_c):
-            g_x = np.sum(weight * x[index], axis=1) - x[wheel_dof]
-            np.add.at(product, index, weight * (c_c * g_x)[:, None])
-            np.add.at(product, wheel_dof, -(c_c * g_x))
-        return product
+    def csr(matrix: Any) -> Csr:
+        m = scipy.sparse.csr_matrix(matrix)
+        m.sort_indices()
+        return Csr(
+            np.ascontiguousarray(m.data, dtype=np.float64),
+            np.ascontiguousarray(m.indices, dtype=np.int64),
+            np.ascontiguousarray(m.indptr, dtype=np.int64),
+        )
+
+    if structure_factor.factor is None:  # no narrow band: the compiled loop needs one
+        raise SimulationError(
+            "the structure's matrix has no narrow band in any ordering; use solver='reference'"
+        )
+    limit = 0.1 * system.structure.structure.length
+    band = structure_factor.factor  # LAPACK lower band: band[k, i] = L[i + k, i]
+    rows = np.zeros_like(band.T)  # rows[i, k] = L[i, i - k]
+    for k in range(band.shape[0]):
+        rows[k:, k] = band[k, : band.shape[1] - k]
+    columns = np.ascontiguousarray(band.T)
+
+    def extent(table: Array) -> NDArray[np.int64]:
+        """The last nonzero position of each row (0: the diagonal alone)."""
+        nonzero = table != 0.0
+        last = table.shape[1] - 1 - np.argmax(nonzero[:, ::-1], axis=1)
+        return np.asarray(np.where(nonzero.any(axis=1), last, 0), dtype=np.int64)
+
+    factor = Band(
+        rows=rows,
+        row_extent=extent(rows),
+        columns=columns,
+        column_extent=extent(columns),
+        permutation=np.ascontiguousarray(structure_factor.permutation, dtype=np.int64),
+    )
+    constants = Constants(
+        mass=csr(mass),
+        stiffness=csr(stiffness0),
+        damping=csr(damping0),
+        band=factor,
+        vehicle_inverse=np.ascontiguousarray(vehicle_inverse),
+        vehicle_columns=np.ascontiguousarray(vehicle_columns),
+        vehicle_block=np.ascontiguousarray(vehicle_block),
+        touch=touch,
+        position=position.astype(np.int64),
+        coupled=coupled.astype(np.int64),
+        wheel_dof=wheel_dof.astype(np.int64),
+        contact_stiffness=np.ascontiguousarray(k_c),
+        contact_damping=np.ascontiguousarray(c_c),
+        inverse_d=np.ascontiguousarray(d_inverse),
+        static_load=np.ascontiguousarray(wheels.static_load),
+        rule=np.array([rule.alpha_m, rule.alpha_f, rule.beta, rule.gamma, dt, limit]),
+    )
 
     z = np.zeros((steps + 1, n))
     zdot = np.zeros_like(z)
     zddot = np.zeros_like(z)
-    excitation = tabulate(system, speed, dt, 0, min(CHUNK, steps + 1))
-
-    def step_tables(row: int) -> tuple[NDArray[np.int_], Array, Array]:
-        index = excitation.index[row]
-        weight = excitation.weight[row]
-        load = np.zeros(n)
-        np.add.at(load, index, weight * wheels.static_load[:, None])
-        return index[coupled], weight[coupled], load
-
-    index, weight, load = step_tables(0)
+    start = tabulate(system, speed, dt, 0, 1)
+    load = np.zeros(n)
+    np.add.at(load, start.index[0], start.weight[0] * wheels.static_load[:, None])
     u, v = (np.zeros(n), np.zeros(n)) if initial is None else (initial[0].copy(), initial[1].copy())
-    z[0], zdot[0] = u, v
-    a = initial_acceleration(mass, load - internal_force(u, v, index, weight))
-    zddot[0] = a
-    internal = internal_force(u, v, index, weight)
-    limit = 0.1 * system.structure.structure.length
-    report_every = max(1, steps // 50)
-    for step in range(1, steps + 1):
-        row = step - excitation.first
-        if row >= excitation.time.size:
-            excitation = tabulate(system, speed, dt, step, min(CHUNK, steps + 1 - step))
-            row = 0
-        index, weight, new_load = step_tables(row)
-        state = (u, v, a)
-        rhs = alpha.rhs(
-            mass.dot, partial(damping_product, index=index, weight=weight), state,
-            (load, new_load), internal,
-        )  # fmt: skip
-        u_new = solve(rhs, index, weight)
-        v, a_new = alpha.update(u_new, state)
-        u, a, load = u_new, a_new, new_load
-        internal = internal_force(u, v, index, weight)
-        check_finite(system, u, step * dt, limit)
-        z[step], zdot[step], zddot[step] = u, v, a
-        if progress is not None and step % report_every == 0:
-            progress(step / steps)
+    internal = internal_force(u, v, start.index[0][coupled], start.weight[0][coupled])
+    a = initial_acceleration(mass, load - internal)
+    z[0], zdot[0], zddot[0] = u, v, a
+    state = State(u, v, a, internal, load, np.asarray(mass @ a, dtype=np.float64))
+    done = 0
+    while done < steps:
+        count = min(CHUNK, steps - done)
+        table = tabulate(system, speed, dt, done, count + 1)  # row 0: the step done last
+        failed = advance(
+            constants,
+            np.ascontiguousarray(table.index, dtype=np.int64),
+            np.ascontiguousarray(table.weight),
+            state,
+            (z, zdot, zddot),
+            done,
+        )
+        if failed:
+            check_finite(system, np.full(n, np.nan), failed * dt, limit)
+        done += count
+        if progress is not None:
+            progress(done / steps)
     time = np.asarray(np.arange(steps + 1) * dt, dtype=np.float64)
     return Histories(time, z, zdot, zddot)
