@@ -350,15 +350,21 @@ def test_parquet_without_pyarrow_is_one_line(
 def test_progress_off_a_terminal_is_a_line_every_tenth(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    from railbridge.cli.run_command import _Progress
+    from railbridge.cli.progress import Progress
 
-    # The reference loop reports every 2 % of the steps (steps // 50) and then 1.0.
-    progress = _Progress(terminal=False)
+    # The reference loop reports every 2 % of the steps (steps // 50) and then 1.0; capsys's
+    # stderr is not a terminal.
+    progress = Progress("running")
     for step in range(1, 51):
         progress(step / 50)
     progress(1.0)
     lines = capsys.readouterr().err.splitlines()
     assert lines == [f"running: {percent:3d} %" for percent in range(10, 101, 10)]
+    counter = Progress("reproduce")
+    for done in range(1, 21):
+        counter.count(done, 20)
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == [f"reproduce: {done}/20 runs" for done in range(2, 21, 2)]
 
 
 def test_history_plot_shows_both_chords(tmp_path: Path) -> None:

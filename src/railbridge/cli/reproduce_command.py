@@ -6,11 +6,11 @@ import argparse
 import csv
 import json
 import os
-import sys
 from pathlib import Path
 from typing import Any
 
 from railbridge.cli.paths import output_directory
+from railbridge.cli.progress import Progress
 from railbridge.errors import InputError
 from railbridge.reproduce.chapter4 import Row, reproduce, thesis_cases
 
@@ -82,15 +82,6 @@ def write_outputs(rows: list[Row], folder: Path) -> list[Path]:
     return written
 
 
-def _progress(done: int, total: int) -> None:
-    print(
-        f"\rreproduce: {done}/{total} runs",
-        end="" if done < total else "\n",
-        file=sys.stderr,
-        flush=True,
-    )
-
-
 def table_names() -> list[str]:
     """The thesis tables ``--tables`` accepts, in the thesis's order."""
     return list(dict.fromkeys(case.table for case in thesis_cases()))
@@ -115,7 +106,7 @@ def handle(arguments: argparse.Namespace) -> int:
     rows = reproduce(
         tables=tables,
         workers=max(1, arguments.workers),
-        progress=None if arguments.json else _progress,
+        progress=None if arguments.json else Progress("reproduce").count,
     )
     written = write_outputs(rows, folder) if folder is not None else []
     if arguments.json:

@@ -9,6 +9,7 @@ from dataclasses import replace
 from typing import Any
 
 from railbridge.cli.paths import figure_file, output_file
+from railbridge.cli.progress import Progress
 from railbridge.errors import InputError
 from railbridge.io.scenario_file import read_scenario_file, scenario_from_document, section
 from railbridge.model.scenario import Scenario
@@ -159,25 +160,6 @@ def print_default_notes(arguments: argparse.Namespace) -> None:
         print(f"railbridge: note: {note}", file=sys.stderr)
 
 
-class _Progress:
-    """Progress on standard error: a ``\\r`` percentage on a terminal, otherwise (a log file,
-    a pipe) one line each time another tenth of the run is done."""
-
-    def __init__(self, terminal: bool) -> None:
-        self.terminal = terminal
-        self.tenths = 0
-
-    def __call__(self, fraction: float) -> None:
-        if self.terminal:
-            end = "" if fraction < 1 else "\n"
-            print(f"\rrunning: {100 * fraction:5.1f} %", end=end, file=sys.stderr, flush=True)
-            return
-        tenths = int(10 * fraction + 1e-9)
-        if tenths > self.tenths:
-            self.tenths = tenths
-            print(f"running: {100 * fraction:3.0f} %", file=sys.stderr, flush=True)
-
-
 def handle(arguments: argparse.Namespace) -> int:
     """Check the output paths, run, and report."""
     plot = figure_file("--plot", arguments.plot) if arguments.plot else None
@@ -191,7 +173,7 @@ def handle(arguments: argparse.Namespace) -> int:
         return run_structure(arguments)
     scenario = scenario_from_arguments(arguments)
     quiet = arguments.quiet or arguments.json
-    progress = None if quiet else _Progress(sys.stderr.isatty())
+    progress = None if quiet else Progress("running")
     response = simulate(scenario, progress=progress, solver=arguments.solver)
     if not arguments.quiet:
         print_default_notes(arguments)  # after the run, so that bad input stays one line
@@ -251,5 +233,5 @@ def run_structure(arguments: argparse.Namespace) -> int:
         run["time_step"] = arguments.time_step
     document["run"] = run
     quiet = arguments.quiet or arguments.json
-    progress = None if quiet else _Progress(sys.stderr.isatty())
+    progress = None if quiet else Progress("running")
     return run_crossing(document, arguments.json, progress)
