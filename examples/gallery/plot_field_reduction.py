@@ -12,8 +12,8 @@ alone, and the truth says how well it did.
 import matplotlib.pyplot as plt
 
 from railbridge import Scenario
-from railbridge.experimental.reduce import reduce_record
-from railbridge.experimental.synthetic import synthetic_record
+from railbridge.field.reduce import reduce_record
+from railbridge.field.synthetic import synthetic_record
 from railbridge.io.units import to_si
 from railbridge.presets import load_span, load_train
 

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from railbridge.cli.main import main
-from railbridge.experimental.reduce import Reduction, write_reduction
+from railbridge.field.reduce import Reduction, write_reduction
 
 ROOT = Path(__file__).resolve().parents[2]
 CORPUS = ROOT / "tests" / "data" / "bad_records"

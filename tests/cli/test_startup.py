@@ -104,7 +104,7 @@ def test_run_imports_only_what_it_uses() -> None:
         "scipy.integrate",
         "scipy.signal",
         "dask",
-        "railbridge.experimental",
+        "railbridge.field",
         "railbridge.verification",
         "railbridge.studies",
         "railbridge.solve.fast_legacy",

@@ -29,7 +29,9 @@ API = {
     "results": "railbridge.results.Response",
     "presets": "railbridge.presets.load_span",
     "io": "railbridge.io.scenario_file.load_scenario",
-    "experimental": "railbridge.experimental.reduce.reduce_record",
+    "field": "railbridge.field.reduce.reduce_record",
+    "thesis": "railbridge.thesis.chapter4.reproduce",
+    "structures": "railbridge.solve.crossing.simulate_crossing",
     "verification": "railbridge.verification.references.moving_force_midspan",
     "studies": "railbridge.studies.sweep.run_sweep",
 }

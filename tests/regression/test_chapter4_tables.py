@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import pytest
 
-from railbridge.reproduce.chapter4 import CaseSpec, thesis_cases, thesis_value
 from railbridge.solve.simulate import simulate
+from railbridge.thesis.chapter4 import CaseSpec, thesis_cases, thesis_value
 
 #: Rows that are not reproduced, with the reason in docs/errata.md (section "Differences").
 NOT_REPRODUCED = {

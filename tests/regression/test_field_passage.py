@@ -17,8 +17,8 @@ import pytest
 
 from railbridge.assembly.wheels import wheel_table
 from railbridge.cli.main import main
-from railbridge.experimental.passage import SPEED_TOLERANCE, estimate_passage
-from railbridge.experimental.synthetic import SyntheticRecord, synthetic_record, write_synthetic
+from railbridge.field.passage import SPEED_TOLERANCE, estimate_passage
+from railbridge.field.synthetic import SyntheticRecord, synthetic_record, write_synthetic
 from railbridge.model import Scenario, Span, Train
 from railbridge.presets import load_train
 from tests.conftest import MPH

@@ -16,8 +16,8 @@ from pathlib import Path
 import pytest
 
 from railbridge.cli.main import main
-from railbridge.experimental.reduce import reduce_record
-from railbridge.experimental.synthetic import SyntheticRecord, synthetic_record, write_synthetic
+from railbridge.field.reduce import reduce_record
+from railbridge.field.synthetic import SyntheticRecord, synthetic_record, write_synthetic
 from railbridge.model import Scenario, Span, Train
 from tests.conftest import MPH
 

@@ -10,17 +10,17 @@ from __future__ import annotations
 
 import pytest
 
-from railbridge.experimental.calibration import (
+from railbridge.field.calibration import (
     kerr_shenton_fit,
     modulus_from_stiffness,
     talbot_track_modulus,
 )
-from railbridge.experimental.damping import (
+from railbridge.field.damping import (
     beam_frequency,
     dominant_frequency,
     logarithmic_decrement_damping,
 )
-from railbridge.experimental.tables import FieldRow, not_regenerated, reproduce_field
+from railbridge.thesis.field_tables import FieldRow, not_regenerated, reproduce_field
 
 ROWS = reproduce_field()
 MISPRINTS = {
@@ -144,7 +144,7 @@ def test_scale_weights_give_the_heaviest_wheel_of_section_3_6_1() -> None:
     # Table 3.1: the leading truck of locomotive CN 5608 weighed 126,900 lb, so each of its
     # wheels carries 31,725 lb: the "heaviest wheel of the test trains" of 31.73 kips
     # (Section 3.6.1), to the rounding of the text.
-    from railbridge.experimental.tables import LBF, scale_wheel_loads
+    from railbridge.thesis.field_tables import LBF, scale_wheel_loads
 
     loads = scale_wheel_loads("uppal1990-test-train-2")
     assert loads is not None and len(loads) == 32
@@ -155,7 +155,7 @@ def test_scale_weights_give_the_heaviest_wheel_of_section_3_6_1() -> None:
 def test_measured_against_predicted_tables_5_7_to_5_11() -> None:
     # The measured column is Table 5.8's S2 net displacement at 50 mph (6.33 mm, left rail);
     # the legacy prediction beside it is Table 4.3's 5.20 mm (reproduced within 1 %).
-    from railbridge.experimental.compare import measured_vs_predicted
+    from railbridge.thesis.compare import measured_vs_predicted
 
     rows = measured_vs_predicted(workers=1)
     assert {row.table for row in rows} == {"5.7", "5.8", "5.9", "5.7A", "5.8A", "5.10", "5.11"}
@@ -198,9 +198,9 @@ def test_appendix_a2_channel_maps_load(name: str, channels: int) -> None:
 
     import numpy as np
 
-    from railbridge.experimental.records import read_channel_map
+    from railbridge.field.records import read_channel_map
 
-    path = resources.files("railbridge.experimental").joinpath(f"data/appendix-a2-{name}.csv")
+    path = resources.files("railbridge.field").joinpath(f"data/appendix-a2-{name}.csv")
     mapped = read_channel_map(str(path))
     assert len(mapped) == channels
     load = next(c for c in mapped if c.quantity == "load")
@@ -212,7 +212,7 @@ def test_limit_lines_hold_their_share() -> None:
     # hold 95 % of the values between them (to the granularity of one value).
     import numpy as np
 
-    from railbridge.experimental.statistics import limit_lines
+    from railbridge.field.statistics import limit_lines
 
     rng = np.random.default_rng(3)
     v = rng.uniform(1, 50, 200)
@@ -225,7 +225,7 @@ def test_limit_lines_hold_their_share() -> None:
 
 def test_share_below_impact_and_ddfs() -> None:
     # Eq. 5.10: loads 1.2, 1.25, 1.35 and 1.1 times static: three of four below 30 % impact.
-    from railbridge.experimental.statistics import (
+    from railbridge.field.statistics import (
         dynamic_displacement_factors,
         share_below_impact,
     )
@@ -241,7 +241,7 @@ def test_share_below_impact_and_ddfs() -> None:
 
 def test_every_measured_table_is_package_data() -> None:
     # Issue item 1: Tables 3.1-3.14 and 5.1-5.11 (with 5.7A, 5.8A) load from the library.
-    from railbridge.experimental.tables import field_tables
+    from railbridge.thesis.field_tables import field_tables
 
     tables = field_tables()
     expected = [f"table_3_{i}" for i in range(1, 15)] + ["table_3_11a"]
@@ -257,8 +257,8 @@ def test_table_3_12_rolling_loads_exceed_the_printed_simple_span_moments() -> No
     # the printed 83.20. Our rolling envelope must give exactly that single-wheel value here
     # (the locomotive's next axle, 9 ft behind, is off the span), exactly: the envelope puts
     # every wheel at the section.
-    from railbridge.experimental.static import StringerLine, rolling_envelope
-    from railbridge.experimental.tables import INCH, KIP, thesis_wheels
+    from railbridge.field.static import StringerLine, rolling_envelope
+    from railbridge.thesis.field_tables import INCH, KIP, thesis_wheels
 
     loads, distances = thesis_wheels("uppal1990-test-train-2")
     envelope = rolling_envelope(StringerLine((135 * INCH,)), 67.5 * INCH, loads, distances)
@@ -272,7 +272,7 @@ def test_table_3_12_train_2_deflections_are_train_1_scaled() -> None:
     # train 2 is train 1's times 1.019686 (to the 6 printed digits), a ratio that none of the
     # two trains' wheel loads has (locomotive wheels 31.725/31.055 = 1.0216, moments
     # 95.10/93.30 = 1.0193), so train 2's deflections were not rolled with its own loads.
-    from railbridge.experimental.tables import field_tables
+    from railbridge.thesis.field_tables import field_tables
 
     bridges = field_tables()["table_3_12"]["bridges"][:3]
     ratios = [
@@ -287,8 +287,8 @@ def test_table_3_12_train_1_twelve_foot_deflection_reconstructed() -> None:
     # train 1 on the 12'-0" span, 2340.65 printed, from the hopper truck of 26.2-kip wheels
     # (104,700 lb / 4) straddling midspan. Tolerance 0.01 %: the value is the 1 ft-grid
     # position nearest to the symmetric one, and differs from the printed by 0.06 of 2340.
-    from railbridge.experimental.static import StringerLine, rolling_envelope
-    from railbridge.experimental.tables import INCH, KIP, thesis_wheels
+    from railbridge.field.static import StringerLine, rolling_envelope
+    from railbridge.thesis.field_tables import INCH, KIP, thesis_wheels
 
     loads, distances = thesis_wheels("uppal1990-test-train-1", 0.1)
     envelope = rolling_envelope(
@@ -308,7 +308,7 @@ def test_field_reproduce_compares_every_printed_table_3_12_value() -> None:
     # Every printed value of Table 3.12 is set beside our rolling-load value: per train,
     # 3 simple rows and 2 x 2 four-span rows of 5 columns, and 2 three-span rows of 4 (no
     # jack stringers there).
-    from railbridge.experimental.tables import compared_field
+    from railbridge.thesis.field_tables import compared_field
 
     compared = [row for row in compared_field() if row.table == "3.12"]
     assert len(compared) == 2 * (3 * 5 + 2 * 2 * 5 + 2 * 4)

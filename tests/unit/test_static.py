@@ -1,5 +1,5 @@
 """Influence lines and rolling loads on simple and continuous chords
-(railbridge.experimental.static), against closed forms and an independent finite-element
+(railbridge.field.static), against closed forms and an independent finite-element
 beam written here."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from railbridge.errors import InputError
-from railbridge.experimental.static import (
+from railbridge.field.static import (
     StringerLine,
     point_load_deflection,
     rolling_envelope,
@@ -205,7 +205,7 @@ def test_chord_static_displacement_of_one_axle() -> None:
     # lever rule, γρ = dρ/d, and its largest midspan deflection is that load times L³/48EI
     # (closed form, the wheel exactly at midspan).
     from railbridge.assembly.wheels import WheelTable
-    from railbridge.experimental.static import chord_static_displacement
+    from railbridge.field.static import chord_static_displacement
     from railbridge.presets import load_span
 
     span = load_span("uppal1990-open-deck-s2")

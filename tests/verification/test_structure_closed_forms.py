@@ -22,7 +22,7 @@ from railbridge.assembly.structure import (
     support_reactions,
 )
 from railbridge.errors import InputError
-from railbridge.experimental.static import StringerLine as FlexibilityLine
+from railbridge.field.static import StringerLine as FlexibilityLine
 from railbridge.model.structure import (
     CONTINUOUS,
     HINGE,
@@ -226,7 +226,7 @@ def test_beam_on_elastic_foundation_matches_hetenyi() -> None:
 
 def test_jointed_chord_matches_the_flexibility_method() -> None:
     # Two independent methods: the flexibility-method influence lines of
-    # railbridge.experimental.static (exact) and the beam elements here, on the four-span
+    # railbridge.field.static (exact) and the beam elements here, on the four-span
     # ballast-deck chord layout with a butt joint at support 2 (loads at nodes: exact).
     spans = (3.048, 3.658, 3.429, 3.556)
     joints = (CONTINUOUS, HINGE, CONTINUOUS)

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from railbridge.errors import InputError
-from railbridge.experimental.tables import (
+from railbridge.thesis.field_tables import (
     FieldRow,
     compared_field,
     not_regenerated,
@@ -202,15 +202,15 @@ def handle_reduce(arguments: argparse.Namespace) -> int:
     import math
 
     from railbridge.cli.paths import output_directory
-    from railbridge.experimental.passage import (
+    from railbridge.field.passage import (
         MPH,
         check_duration,
         check_sampling,
         checked_passage,
         estimate_passage,
     )
-    from railbridge.experimental.records import read_channel_map, read_record
-    from railbridge.experimental.reduce import reduce_record, write_reduction
+    from railbridge.field.records import read_channel_map, read_record
+    from railbridge.field.reduce import reduce_record, write_reduction
     from railbridge.io.units import to_si
     from railbridge.presets import load_span, load_train
 
@@ -309,7 +309,7 @@ def handle_static(arguments: argparse.Namespace) -> int:
     import numpy as np
 
     from railbridge.assembly.wheels import wheel_table
-    from railbridge.experimental.static import StringerLine, rolling_envelope
+    from railbridge.field.static import StringerLine, rolling_envelope
     from railbridge.io.units import to_si
     from railbridge.presets import load_train
 
@@ -379,7 +379,7 @@ def handle_static(arguments: argparse.Namespace) -> int:
 def _scale_weights(arguments: argparse.Namespace) -> list[float] | None:
     """The Table 3.1 wheel loads of ``--train`` with ``--static scale``, else None (the
     caller then uses ``(M_s + M_u) g``); warns when the train has no scale weights."""
-    from railbridge.experimental.tables import scale_wheel_loads
+    from railbridge.thesis.field_tables import scale_wheel_loads
 
     if arguments.static != "scale":
         return None
@@ -409,7 +409,7 @@ def _optional(text: str | None, field: str, quantity: str) -> float | None:
 def handle_synthesize(arguments: argparse.Namespace) -> int:
     """Write record.csv, channels.csv and truth.json."""
     from railbridge.cli.paths import output_directory
-    from railbridge.experimental.synthetic import (
+    from railbridge.field.synthetic import (
         check_options,
         synthetic_record,
         write_synthetic,
@@ -444,7 +444,7 @@ def handle_synthesize(arguments: argparse.Namespace) -> int:
 
 def handle_compare(arguments: argparse.Namespace) -> int:
     """Print Tables 5.7-5.9 with our predictions in both fidelity levels."""
-    from railbridge.experimental.compare import measured_vs_predicted
+    from railbridge.thesis.compare import measured_vs_predicted
 
     rows = measured_vs_predicted(workers=2)
     if arguments.json:

@@ -12,7 +12,7 @@ from typing import Any
 from railbridge.cli.paths import output_directory
 from railbridge.cli.progress import Progress
 from railbridge.errors import InputError
-from railbridge.reproduce.chapter4 import Row, reproduce, thesis_cases
+from railbridge.thesis.chapter4 import Row, reproduce, thesis_cases
 
 
 def register(commands: Any) -> None:
@@ -76,7 +76,7 @@ def write_outputs(rows: list[Row], folder: Path) -> list[Path]:
                 if row.table == table:
                     writer.writerow(row.as_dict())
         written.append(path)
-    from railbridge.reproduce.figures import thesis_figures
+    from railbridge.thesis.figures import thesis_figures
 
     written.extend(thesis_figures(folder))
     return written

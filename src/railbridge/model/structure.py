@@ -5,7 +5,7 @@ A timber trestle is a row of short spans. Each of its two chords is a set of str
 at the support (a hinge, or a rotational spring for a partly fixed joint), and in a *lapped*
 (staggered) chord two stringer lines share the load, each two spans long and butted at
 alternate supports, the arrangement of thesis Chapter 7 and of the static analysis in
-:mod:`railbridge.experimental.static`. The lines of one chord carry the same ties, so they
+:mod:`railbridge.field.static`. The lines of one chord carry the same ties, so they
 share one vertical displacement at every node and differ only in their rotations.
 
 The supports are rigid, vertical springs, or pile bents (a cap mass on the piles' axial

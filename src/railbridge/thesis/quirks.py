@@ -9,9 +9,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from railbridge.assembly.system import build_system
-from railbridge.reproduce.chapter4 import CaseSpec, thesis_value
 from railbridge.solve.legacy import QUIRKS, Dytmopn1990Formulation
 from railbridge.solve.simulate import run_formulation
+from railbridge.thesis.chapter4 import CaseSpec, thesis_value
 
 
 @dataclass(frozen=True)

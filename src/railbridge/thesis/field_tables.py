@@ -14,13 +14,13 @@ from importlib import resources
 from typing import Any
 
 from railbridge.errors import InputError
-from railbridge.experimental.calibration import stiffness, talbot_track_modulus
-from railbridge.experimental.design import (
+from railbridge.field.calibration import stiffness, talbot_track_modulus
+from railbridge.field.design import (
     area_dlf,
     bending_stress_from_displacement,
     talbot_dlf,
 )
-from railbridge.experimental.static import StringerLine, point_load_deflection, rolling_envelope
+from railbridge.field.static import StringerLine, point_load_deflection, rolling_envelope
 from railbridge.io.units import FOOT, INCH, KIP, LBF, MM, PSI
 
 
@@ -43,7 +43,7 @@ class FieldRow:
 
 def field_tables() -> dict[str, Any]:
     """The data file of the field tables."""
-    text = resources.files("railbridge.experimental").joinpath("data/uppal1990-field-tables.toml")
+    text = resources.files("railbridge.thesis").joinpath("data/uppal1990-field-tables.toml")
     return tomllib.loads(text.read_text(encoding="utf-8"))
 
 

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from railbridge.errors import InputError
-from railbridge.experimental.design import impact_percent
+from railbridge.field.design import impact_percent
 
 
 @dataclass(frozen=True)

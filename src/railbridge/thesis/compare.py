@@ -8,8 +8,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from railbridge.experimental.tables import field_tables
-from railbridge.reproduce.chapter4 import CaseSpec, run_cases, thesis_value
+from railbridge.thesis.chapter4 import CaseSpec, run_cases, thesis_value
+from railbridge.thesis.field_tables import field_tables
 
 QUANTITIES = {
     "5.7": ("maximum wheel-rail load", "kips"),

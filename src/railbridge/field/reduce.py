@@ -19,7 +19,7 @@ from the vertical displacement versus time plots" (Section 5.1.3) while the trai
 over the gauge, the net displacement (maximum less rigid-body movement, Table 5.8), the
 dynamic displacement factors of Section 3.7.3.1 against whichever static references are
 known (``D_compu`` is computed from the span and the static wheel loads by influence lines,
-:func:`railbridge.experimental.static.chord_static_displacement`; ``D_calib`` and
+:func:`railbridge.field.static.chord_static_displacement`; ``D_calib`` and
 ``D_crawl`` are given), and the bending stress from the net displacement (Table 5.6) when
 the calibrated static stress is given. Load channels give each wheel's impact (Eq. 5.10)
 and the share of wheels under 30 % impact (Table 5.2).
@@ -37,11 +37,11 @@ import numpy as np
 
 from railbridge.assembly.wheels import wheel_table
 from railbridge.errors import InputError, RailbridgeError
-from railbridge.experimental.damping import dominant_frequency, fundamental_damping
-from railbridge.experimental.design import bending_stress_from_displacement, impact_percent
-from railbridge.experimental.records import CIRCUIT_HALF_WIDTH, Channel, Record
-from railbridge.experimental.static import chord_static_displacement
-from railbridge.experimental.statistics import dynamic_displacement_factors, share_below_impact
+from railbridge.field.damping import dominant_frequency, fundamental_damping
+from railbridge.field.design import bending_stress_from_displacement, impact_percent
+from railbridge.field.records import CIRCUIT_HALF_WIDTH, Channel, Record
+from railbridge.field.static import chord_static_displacement
+from railbridge.field.statistics import dynamic_displacement_factors, share_below_impact
 from railbridge.model.span import Span
 from railbridge.model.train import Train
 

@@ -134,7 +134,7 @@ def _printed(entry: dict[str, Any]) -> tuple[tuple[str, str, str, float], ...]:
 
 def thesis_cases(tables: Iterable[str] | None = None) -> list[CaseSpec]:
     """The cases of the chosen tables (all of Tables 4.3-4.8 by default)."""
-    text = resources.files("railbridge.reproduce").joinpath("data/uppal1990-chapter4.toml")
+    text = resources.files("railbridge.thesis").joinpath("data/uppal1990-chapter4.toml")
     document = tomllib.loads(text.read_text(encoding="utf-8"))
     wanted = set(tables) if tables is not None else None
     cases: list[CaseSpec] = []

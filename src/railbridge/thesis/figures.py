@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from railbridge.reproduce.chapter4 import FIDELITIES, CaseSpec
 from railbridge.solve.simulate import simulate
+from railbridge.thesis.chapter4 import FIDELITIES, CaseSpec
 
 FIGURES = (
     ("figures-4.10-4.12-ballast-deck-s3-30mph", "uppal1990-ballast-deck-s3"),

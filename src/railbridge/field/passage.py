@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from railbridge.assembly.wheels import wheel_table
 from railbridge.errors import InputError
-from railbridge.experimental.records import CIRCUIT_HALF_WIDTH, Channel, Record
+from railbridge.field.records import CIRCUIT_HALF_WIDTH, Channel, Record
 from railbridge.model.train import Train
 
 #: How far (m) a matched axle may lie off the fitted constant-speed line before the layout is

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from railbridge.errors import InputError
-from railbridge.experimental.records import CIRCUIT_HALF_WIDTH, Channel, Record
+from railbridge.field.records import CIRCUIT_HALF_WIDTH, Channel, Record
 from railbridge.io.units import KIP, MM
 from railbridge.io.units import STANDARD_GRAVITY as G0
 from railbridge.model.scenario import Scenario
