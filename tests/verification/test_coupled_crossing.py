@@ -246,3 +246,39 @@ def test_moment_envelope_converges_to_frybas_series() -> None:
     assert errors[2] < 1e-2, errors
     midspan = result.section(LENGTH / 2, "moment")
     assert largest[3] == pytest.approx(float(np.max(midspan)), rel=1e-12)
+
+
+@pytest.mark.parametrize("kind", ["rigid", "spring", "pile-bent"])
+def test_support_reactions_balance_the_wheels(kind: str) -> None:
+    # Vertical equilibrium of the whole structure at every instant (d'Alembert): the
+    # supports' reactions carry the wheels' contact forces on the structure less its vertical
+    # inertia, Σ R = Σ F_i - rᵀ M ü (r = 1 on every vertical translation, fixed ones
+    # included). Undamped, so that no force goes to ground except through the supports (the
+    # thesis's mass-proportional damping pushes on every node), and integrated by Newmark's
+    # rule, which enforces equilibrium at t_{n+1} itself (generalized-α enforces it at
+    # t_{n+1-α}, so the identity then holds only to ~1e-3). Exact but for round-off: 1e-8 of
+    # the largest wheel force.
+    from railbridge.model.structure import Support
+
+    supports = {
+        "rigid": (RIGID, RIGID, RIGID),
+        "spring": (Support("spring", stiffness=5e7),) * 3,
+        "pile-bent": (Support("pile-bent", stiffness=8e7, cap_mass=500.0, bearing_stiffness=3e8),)
+        * 3,
+    }[kind]
+    structure = beam_structure((4.0, 4.0), supports=supports, elements=8)
+    car = sprung_mass(20e3, 5e6, unsprung_mass=1000.0)
+    result = crossing(structure, car, 12.0, 2e-4, GeneralizedAlpha.newmark())
+    system = result.system.structure
+    total = sum(result.support_reaction(k, chord) for k in range(3) for chord in (1, 2))
+    force = result.contact_force()
+    positions = result.system.wheels.positions(result.time, result.speed)
+    on = (positions >= 0.0) & (positions <= structure.length)
+    applied = np.sum(np.where(on, force, 0.0), axis=1)
+    labels = system.dofs.labels
+    vertical = np.array([label.endswith("/w") or label.startswith("cap") for label in labels])
+    a = result.histories.acceleration[:, : system.size]
+    inertia = (system.mass @ a.T).T[:, vertical].sum(axis=1)
+    inertia += np.asarray(system.fixed_mass.sum(axis=0) @ a.T).ravel()
+    scale = float(np.max(np.abs(force)))
+    np.testing.assert_allclose(total, applied - inertia, atol=1e-8 * scale)

@@ -231,9 +231,12 @@ class StructureSystem:
         ``(2, rail elements, 4)``: the same for the rails' elements (empty without a track).
     line_share, line_rigidity:
         ``(chords, lines, spans)``: each line's share of a load, and its ``EI``.
-    fixed_coupling:
-        ``K`` rows of the fixed degrees of freedom against the free ones: the reactions of
-        the rigid supports are ``fixed_coupling @ u`` less the loads applied there.
+    fixed_coupling, fixed_mass, fixed_damping:
+        ``K``, ``M``, ``C`` rows of the fixed degrees of freedom against the free ones: the
+        reaction of a rigid support is the load applied there less
+        ``fixed_coupling @ u + fixed_damping @ u̇ + fixed_mass @ ü``.
+    element_numbers:
+        As :attr:`element_dofs`, over all degrees of freedom (fixed ones included).
     circular_frequency:
         ``ω₁`` (rad/s), the lowest of the structure.
     """
@@ -251,6 +254,9 @@ class StructureSystem:
     line_share: Array
     line_rigidity: Array
     fixed_coupling: Sparse
+    fixed_mass: Sparse
+    fixed_damping: Sparse
+    element_numbers: IndexArray
     circular_frequency: float
 
     @property
@@ -261,6 +267,37 @@ class StructureSystem:
     def locate(self, positions: ArrayLike) -> tuple[IndexArray, Array, NDArray[np.bool_]]:
         """The chord element and local ``ξ`` of every position, and which are on the chords."""
         return locate(self.mesh.node_positions, positions)
+
+    def fixed_weights(self, positions: ArrayLike, rails: ArrayLike) -> tuple[IndexArray, Array]:
+        """Where the loads of wheels on the chords act on the *fixed* degrees of freedom: for
+        each position, indices into :attr:`Numbering.fixed` (``-1`` where none) and weights,
+        as :meth:`weights` gives them for the free ones. A load there goes straight into the
+        rigid support's reaction. With a track the wheels load the rails, which are tied to
+        the chords by the deck: nothing acts on a chord's fixed degree of freedom directly."""
+        x = np.asarray(positions, dtype=float).reshape(-1)
+        if self.structure.track is not None:
+            return np.full((x.size, 1), -1), np.zeros((x.size, 1))
+        element, xi, on = self.locate(x)
+        shares = rail_shares(self.structure, np.asarray(rails).reshape(-1))
+        h = self.mesh.element_length[element]
+        span = self.mesh.element_span[element]
+        shapes = beam.shape_functions(xi, h).reshape(x.size, 4)
+        numbers = self.element_numbers[:, :, element, :]  # (chords, lines, points, 4)
+        lookup = np.full(self.numbering.count, -1)
+        lookup[self.numbering.fixed] = np.arange(self.numbering.fixed.size)
+        fixed = np.where(numbers >= 0, lookup[np.maximum(numbers, 0)], -1)
+        weight = (
+            shares.T[:, None, :, None]
+            * self.line_share[:, :, span][:, :, :, None]
+            * shapes[None, None, :, :]
+        )
+        weight = np.where((fixed >= 0) & on[None, None, :, None], weight, 0.0)
+        order = (2, 0, 1, 3)
+        chords, lines = numbers.shape[:2]
+        return (
+            fixed.transpose(order).reshape(x.size, chords * lines * 4),
+            weight.transpose(order).reshape(x.size, chords * lines * 4),
+        )
 
     def wheel_weights(self, positions: ArrayLike, rails: ArrayLike) -> tuple[IndexArray, Array]:
         """Free indices and weights ``N_i`` of the rail under wheels at ``positions``.
@@ -564,6 +601,7 @@ def build_structure(structure: Structure) -> StructureSystem:
     lines = numbering.rotation.shape[1]
     elements = mesh.element_span.size
     element_dofs = np.full((chords, lines, elements, 4), -1)
+    element_numbers = np.full((chords, lines, elements, 4), -1)
     line_share = np.zeros((chords, lines, len(structure.spans)))
     line_rigidity = np.zeros_like(line_share)
     for c, chord in enumerate(structure.chords):
@@ -579,6 +617,7 @@ def build_structure(structure: Structure) -> StructureSystem:
                 axis=1,
             )
             element_dofs[c, line_index] = free_index[numbers]
+            element_numbers[c, line_index] = numbers
             for span in range(len(structure.spans)):
                 line_share[c, line_index, span] = chord.line_shares(span)[line_index]
                 line_rigidity[c, line_index, span] = line.flexural_rigidity[span]
@@ -632,6 +671,11 @@ def build_structure(structure: Structure) -> StructureSystem:
         line_share=line_share,
         line_rigidity=line_rigidity,
         fixed_coupling=k_all[numbering.fixed][:, free].tocsr(),
+        fixed_mass=m_all[numbering.fixed][:, free].tocsr(),
+        fixed_damping=(c_all + 2.0 * structure.damping_ratio * omega * m_all)[numbering.fixed][
+            :, free
+        ].tocsr(),
+        element_numbers=element_numbers,
         circular_frequency=omega,
     )
 

@@ -73,6 +73,11 @@ def run_crossing(
             f"{row.acceleration_m_s2[0] / STANDARD_GRAVITY:.3f} "
             f"{row.acceleration_m_s2[1] / STANDARD_GRAVITY:.3f}"
         )
+    loads = "  ".join(
+        f"{k}: {a / 1e3:.0f}/{b / 1e3:.0f}"
+        for k, (a, b) in enumerate(summary.support_reaction_max_n)
+    )
+    print(f"  largest support loads, chord 1/2 (kN): {loads}")
     print(
         "  (pairs: chord 1 and 2 for deflections, DDF, accelerations; rail 1 and 2 for loads "
         f"and DLF; peak raw contact force {summary.peak_contact_force_n / 1e3:.1f} kN)"

@@ -130,6 +130,53 @@ class Crossing:
             largest = np.maximum(largest, history.max(axis=0))
         return np.asarray(x, dtype=float), least, largest
 
+    def support_reaction(self, support: int, chord: int = 1) -> Array:
+        """The history of the force (N, upward) with which support ``support`` (0 at the
+        start of the structure) holds ``chord`` up: the vertical load that support carries.
+
+        A rigid support's reaction is the load applied on its fixed degree of freedom less
+        ``K_f u + C_f u̇ + M_f ü`` (the fixed rows of the structure's matrices, inertia
+        included); a spring's is ``k w + c ẇ``; a pile bent's the force in its piles,
+        ``k q + c q̇`` of its cap (or of the chord over it, with a rigid seat).
+        """
+        structure = self.system.structure
+        described = structure.structure
+        if not 0 <= support < len(described.supports):
+            raise InputError("support", support, f"0 to {len(described.supports) - 1}")
+        if chord not in (1, 2):
+            raise InputError("chord", chord, "1 or 2")
+        kind = described.supports[support].kind
+        spec = described.supports[support]
+        node = int(structure.mesh.support_nodes[support])
+        numbering = structure.numbering
+        u, v, a = self.histories.displacement, self.histories.velocity, self.histories.acceleration
+        if kind == "free":
+            return np.zeros(self.time.size)
+        if kind == "rigid":
+            number = int(numbering.deflection[chord - 1, node])
+            row = int(np.flatnonzero(numbering.fixed == number)[0])
+            s = structure.size
+            inner = (
+                structure.fixed_coupling[row] @ u[:, :s].T
+                + structure.fixed_damping[row] @ v[:, :s].T
+                + structure.fixed_mass[row] @ a[:, :s].T
+            )
+            wheels = self.system.wheels
+            positions = wheels.positions(self.time, self.speed)
+            index, weight = structure.fixed_weights(
+                positions.ravel(), np.broadcast_to(wheels.rail, positions.shape).ravel()
+            )
+            here = (index == row).reshape(*positions.shape, -1)
+            share = np.sum(np.where(here, weight.reshape(*positions.shape, -1), 0.0), axis=2)
+            applied = np.sum(share * self.contact_force(), axis=1)
+            return np.asarray(applied - np.asarray(inner).ravel(), dtype=float)
+        if spec.has_cap:
+            number = int(numbering.cap[chord - 1, support])
+        else:
+            number = int(numbering.deflection[chord - 1, node])
+        dof = int(structure.free_index[number])
+        return np.asarray(spec.stiffness * u[:, dof] + spec.damping * v[:, dof], dtype=float)
+
     def separations(self, force: Array | None = None) -> list[Separation]:
         """Every interval in which a wheel's contact force is negative: the contact spring
         pulls, so the wheel would really have left the rail (the linear contact does not

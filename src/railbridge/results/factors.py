@@ -45,6 +45,9 @@ class CrossingSummary:
     """Every span's :class:`SpanFactors` and the crossing's extremes."""
 
     spans: tuple[SpanFactors, ...]
+    support_reaction_max_n: tuple[tuple[float, float], ...]
+    """Per support (from the start of the structure), the largest load it carries from
+    chord 1 and chord 2 (N; :meth:`~railbridge.results.crossing.Crossing.support_reaction`)."""
     cutoff_hz: float
     peak_contact_force_n: float
     separations: int
@@ -106,8 +109,16 @@ def summarise(crossing: Crossing, cutoff: float = DEFAULT_CUTOFF) -> CrossingSum
             )
         )
     on = (positions >= start) & (positions <= end)
+    reactions = tuple(
+        (
+            float(np.max(crossing.support_reaction(k, 1))),
+            float(np.max(crossing.support_reaction(k, 2))),
+        )
+        for k in range(len(structure.supports))
+    )
     return CrossingSummary(
         spans=tuple(spans),
+        support_reaction_max_n=reactions,
         cutoff_hz=cutoff,
         peak_contact_force_n=float(np.max(np.where(on, force, -np.inf))),
         separations=len(crossing.separations(force)),
