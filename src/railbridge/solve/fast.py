@@ -22,6 +22,7 @@ The time loop runs in chunks so that progress can be reported between them.
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import math
 import sys
 from collections.abc import Callable, Sequence
@@ -799,18 +800,31 @@ def prepare(form: Any, steps: int | None = None) -> Start:
 
 
 def run_fast(form: Any, progress: Progress | None = None, steps: int | None = None) -> Response:
-    """Run ``form`` (a formulation of :mod:`railbridge.solve.simulate`) with the fast solver.
+    """Run ``form`` (a formulation of :mod:`railbridge.solve.simulate`) with the fast solver:
+    the compiled loop of its fidelity, from :data:`FAST_RUNNERS`.
 
     ``steps`` stops the run early (the benchmarks use it to separate set-up from stepping).
     """
-    from railbridge.solve.legacy import Dytmopn1990Formulation
+    module, name = FAST_RUNNERS[form.scenario.fidelity]
+    runner = getattr(importlib.import_module(module), name)
+    response: Response = runner(form, progress, steps)
+    return response
+
+
+#: The compiled loop of each fidelity, as (module, function): the dytmopn-1990 kernels are
+#: imported (and loaded by numba) only when that fidelity runs.
+FAST_RUNNERS: dict[str, tuple[str, str]] = {
+    "physical": ("railbridge.solve.fast", "run_fast_physical"),
+    "dytmopn-1990": ("railbridge.solve.fast_legacy", "run_fast_legacy"),
+}
+
+
+def run_fast_physical(
+    form: Any, progress: Progress | None = None, steps: int | None = None
+) -> Response:
+    """The compiled loop of the ``physical`` fidelity (see :func:`run_fast`)."""
     from railbridge.solve.simulate import response_from_histories
 
-    if isinstance(form, Dytmopn1990Formulation):
-        from railbridge.solve.fast_legacy import run_fast_legacy
-
-        legacy: Response = run_fast_legacy(form, progress, steps)
-        return legacy
     announce_compilation((_rule_vectors, _band_cholesky, _physical_chunk))
     begin = prepare(form, steps)
     scenario, system, steps = begin.scenario, begin.system, begin.steps
