@@ -367,3 +367,14 @@ def test_modes_command_matches_the_simple_span(tmp_path, capsys) -> None:  # typ
     expected = (math.pi / 4.0) ** 2 * math.sqrt(2e7 / 600.0) / (2 * math.pi)
     assert modes[0]["frequency_hz"] == pytest.approx(expected, rel=1e-5)
     assert main(["modes", "no-such-structure"]) == 2
+
+
+def test_observed_orders_of_a_known_sequence() -> None:
+    # f_h = 1 + C h^p on halved meshes has differences in the ratio 2^p: order p exactly
+    # (to round-off); a zero difference gives nan rather than a division by zero.
+    from railbridge.verification.structures import observed_orders
+
+    for order in (1.0, 2.0, 4.0):
+        values = [1.0 + 0.3 * (0.5**k) ** order for k in range(5)]
+        np.testing.assert_allclose(observed_orders(values), order, rtol=1e-9)
+    assert math.isnan(observed_orders([1.0, 1.0, 1.0])[0])

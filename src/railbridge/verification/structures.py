@@ -260,3 +260,93 @@ def structure_cases(quick: bool = False) -> list[CaseResult]:
                 )
             )  # fmt: skip
     return cases
+
+
+def refinement_rows(
+    case: str, elements: tuple[int, ...] = (10, 20, 40, 80, 160), time_step: float = 2.5e-4
+) -> list[tuple[int, float, float, float]]:
+    """``(elements, peak midspan deflection, 60 Hz contact force near midspan, 60 Hz midspan
+    acceleration)`` of a refinement study, at the midspan of the measured span:
+
+    - ``"S2"``, ``"S3"``: the thesis's spans alone (a simple span of the preset's chords),
+      test train 2 at 50 mph (thesis Chapter 4's runs, with beam elements);
+    - ``"4x14ft"``: ``examples/trestle-open-deck-four-span.toml``'s trestle (lapped stringers,
+      pile bents, 60 m of approach track), train 2 at 40 mph from equilibrium on the approach,
+      at the midspan of its second span.
+
+    Δt = 0.25 ms, where the 60 Hz band has converged in Δt (docs/structures.md).
+    """
+    from dataclasses import replace
+
+    from railbridge.io.structure_file import structure_from_table
+    from railbridge.model.crossing import CrossingScenario
+    from railbridge.model.scenario import THESIS_GRAVITY
+    from railbridge.presets import load_span, load_train
+    from railbridge.results.factors import summarise
+    from railbridge.solve.crossing import simulate_crossing
+
+    train = load_train("uppal1990-test-train-2")
+    if case in ("S2", "S3"):
+        span = load_span("uppal1990-open-deck-s2" if case == "S2" else "uppal1990-ballast-deck-s3")
+        chord = Chord(
+            (StringerLine((span.flexural_rigidity,), ()),), (span.mass_per_length(THESIS_GRAVITY),)
+        )
+        base = Structure(
+            case, (span.length,), (RIGID, RIGID), (chord, chord), span.chord_spacing,
+            span.rail_offsets, damping_ratio=span.damping_ratio,
+        )  # fmt: skip
+        speed, initial, index = 50 * 0.44704, "rest", 0
+    elif case == "4x14ft":
+        table = {
+            "name": "4 x 14 ft", "spans": ["14 ft"] * 4, "chord_spacing": "60.97 in",
+            "rail_offsets": ["1.032 in", "60.032 in"], "damping_ratio": 0.062,
+            "chord": {"flexural_rigidity": "1.80226e10 lbf*in^2",
+                      "mass_per_length": "0.0837747 lbf*s^2/in^2", "layout": "lapped"},
+            "bents": {"kind": "pile-bent", "stiffness": "9.239e7 N/m", "cap_mass": "200 kg"},
+        }  # fmt: skip
+        track = Track(Rail(5.46e6, 60.0), 3.3e8, (1124.38 * PSI,) * 2, (60.0, 60.0), 0.25)
+        base = replace(structure_from_table(table), track=track)
+        speed, initial, index = 40 * 0.44704, "static", 1
+    else:
+        raise ValueError(f"case {case!r}: 'S2', 'S3' or '4x14ft'")
+    rows = []
+    for count in elements:
+        scenario = CrossingScenario(
+            replace(base, elements_per_span=(count,)), train, speed, time_step=time_step,
+            gravity=THESIS_GRAVITY, initial=initial,  # type: ignore[arg-type]
+        )  # fmt: skip
+        factors = summarise(simulate_crossing(scenario)).spans[index]
+        rows.append(
+            (
+                count,
+                max(factors.deflection_m),
+                max(factors.wheel_load_n),
+                max(factors.acceleration_m_s2),
+            )
+        )
+    return rows
+
+
+def observed_orders(values: list[float]) -> list[float]:
+    """Observed orders of convergence ``log2(|f_h - f_h/2| / |f_h/2 - f_h/4|)`` of a sequence
+    on meshes halved each time (``nan`` where a difference is zero)."""
+    orders = []
+    for a, b, c in zip(values, values[1:], values[2:], strict=False):
+        first, second = abs(a - b), abs(b - c)
+        orders.append(math.log2(first / second) if first > 0 and second > 0 else math.nan)
+    return orders
+
+
+if __name__ == "__main__":
+    import sys
+
+    for name in sys.argv[1:] or ["S2", "S3", "4x14ft"]:
+        table = refinement_rows(name)
+        print(f"{name}: elements, deflection (mm), 60 Hz wheel load (kN), 60 Hz acceleration (g)")
+        for count, deflection, load, acceleration in table:
+            print(
+                f"  {count:4d}  {deflection * 1e3:9.5f}  {load / 1e3:9.3f}  {acceleration / G:8.4f}"
+            )
+        for label, column in (("deflection", 1), ("wheel load", 2), ("acceleration", 3)):
+            orders = observed_orders([row[column] for row in table])
+            print(f"  observed orders, {label}: {', '.join(f'{p:.2f}' for p in orders)}")
