@@ -30,6 +30,8 @@ CASES: dict[str, dict[str, Any]] = tomllib.loads((CORPUS / "cases.toml").read_te
 
 
 def _reduce(record: str, channels: str, out: Path, *options: str) -> int:
+    """``railbridge field reduce`` of a corpus record (or any absolute path) with train 2 at
+    30 mph."""
     return main(
         [
             "field",
@@ -117,23 +119,7 @@ def test_a_failing_channel_leaves_the_others(
     text = (CORPUS / "channels.csv").read_text()
     channels.write_text(text + text.splitlines()[1].replace("load_L,S-L", "load_R,S-R") + "\n")
     out = tmp_path / "out"
-    code = main(
-        [
-            "field",
-            "reduce",
-            str(record),
-            "--channels",
-            str(channels),
-            "--train",
-            "uppal1990-test-train-2",
-            "--speed",
-            "30 mph",
-            "--static",
-            "model",
-            "--out",
-            str(out),
-        ]
-    )
+    code = _reduce(str(record), str(channels), out)  # absolute paths: CORPUS / p is p
     captured = capsys.readouterr()
     assert code == 1
     assert "Traceback" not in captured.err
