@@ -118,7 +118,7 @@ def build_system(scenario: Scenario) -> System:
     mass[:n2] = nodal
     stiffness[:n2, :n2] = two_chord(chord_stiffness(span))
     damping[:n2, :n2] = np.diag(np.full(n2, 2.0 * span.damping_ratio * omega * nodal))
-    for index, vehicle in enumerate(scenario.train.vehicles):
+    for index, vehicle in enumerate(scenario.train.rigid_cars):
         body = slice(n2 + 3 * index, n2 + 3 * index + 3)
         block_mass, block_stiffness, block_damping = vehicle_blocks(
             vehicle, wheels.lever[wheels.vehicle == index]

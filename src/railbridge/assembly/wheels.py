@@ -78,7 +78,7 @@ def wheel_table(train: Train) -> WheelTable:
     }
     levers: list[list[float]] = []
     first_axles = train.first_axle_distances()
-    for index, vehicle in enumerate(train.vehicles):
+    for index, vehicle in enumerate(train.rigid_cars):
         front = vehicle.axle_offsets[0]
         for axle, offset in enumerate(vehicle.axle_offsets):
             truck = np.sign(offset) * vehicle.truck_half_spacing

@@ -92,7 +92,7 @@ def _facts(preset: Preset) -> dict[str, Any]:
         train = load_train(preset.name)
         weights = [
             vehicle.wheel_count * vehicle.static_wheel_load_mass * THESIS_GRAVITY
-            for vehicle in train.vehicles
+            for vehicle in train.rigid_cars
         ]
         return {
             "vehicles": len(train.vehicles),

@@ -154,6 +154,13 @@ class Scenario:
             raise InputError("span", self.span, "a Span")
         if not isinstance(self.train, Train):
             raise InputError("train", self.train, "a Train")
+        if not self.train.is_thesis:
+            raise InputError(
+                "train",
+                self.train.name,
+                "a train of the thesis's rigid cars for the thesis's span model; cars on "
+                "trucks, moving forces and oscillators run in a crossing ([structure] file)",
+            )
         if positive("speed", self.speed) > MAX_SPEED:
             raise InputError(
                 "speed",

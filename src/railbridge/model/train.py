@@ -9,7 +9,12 @@ from numpy.typing import NDArray
 
 from railbridge.errors import InputError
 from railbridge.model._checks import non_negative
+from railbridge.model.rolling_stock import CarOnTrucks, MovingForce, MovingOscillator
 from railbridge.model.vehicle import Vehicle
+
+#: Every kind of vehicle a train may hold: the thesis's rigid car and the vehicles of
+#: :mod:`railbridge.model.rolling_stock`.
+RollingStock = Vehicle | CarOnTrucks | MovingForce | MovingOscillator
 
 #: Most vehicles in one train: more than the longest trains run (about 700 cars, 7 km).
 MAX_VEHICLES = 1000
@@ -31,7 +36,7 @@ class Train:
     """
 
     name: str
-    vehicles: tuple[Vehicle, ...]
+    vehicles: tuple[RollingStock, ...]
     gaps: tuple[float, ...]
 
     def __post_init__(self) -> None:
@@ -42,8 +47,12 @@ class Train:
                 "vehicles", f"{len(vehicles)} vehicles", f"1 to {MAX_VEHICLES} vehicles"
             )
         for index, vehicle in enumerate(vehicles):
-            if not isinstance(vehicle, Vehicle):
-                raise InputError(f"vehicles[{index}]", vehicle, "a Vehicle")
+            if not isinstance(vehicle, Vehicle | CarOnTrucks | MovingForce | MovingOscillator):
+                raise InputError(
+                    f"vehicles[{index}]",
+                    vehicle,
+                    "a Vehicle, CarOnTrucks, MovingForce or MovingOscillator",
+                )
         if len(gaps) != len(vehicles) - 1:
             raise InputError(
                 "gaps", gaps, f"{len(vehicles) - 1} gap(s), one between each pair of vehicles"
@@ -79,6 +88,21 @@ class Train:
     def length(self) -> float:
         """Distance from the first axle to the last axle of the train."""
         return float(self.first_axle_distances()[-1] + self.vehicles[-1].wheelbase)
+
+    @property
+    def rigid_cars(self) -> tuple[Vehicle, ...]:
+        """The vehicles as the thesis's rigid cars (for the thesis's model), or an error."""
+        cars = tuple(v for v in self.vehicles if isinstance(v, Vehicle))
+        if len(cars) != len(self.vehicles):
+            raise InputError(
+                "train", self.name, "a train of the thesis's rigid cars for the thesis's model"
+            )
+        return cars
+
+    @property
+    def is_thesis(self) -> bool:
+        """Whether every vehicle is the thesis's rigid car (what the thesis's model takes)."""
+        return all(isinstance(vehicle, Vehicle) for vehicle in self.vehicles)
 
     @property
     def wheel_count(self) -> int:

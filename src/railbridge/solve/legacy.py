@@ -76,7 +76,7 @@ def check_supported(scenario: Scenario) -> None:
             "10 in the dytmopn-1990 fidelity (the listing's DIMENSION DELTA(9,9)); "
             "use fidelity 'physical' for other meshes",
         )
-    vehicles = scenario.train.vehicles
+    vehicles = scenario.train.rigid_cars
     if len(vehicles) > 4:
         raise InputError(
             "train.vehicles",
@@ -168,7 +168,7 @@ class Dytmopn1990Formulation(PhysicalFormulation):
                 if weight == 0.0:
                     continue
                 for target in range(owner, vehicles):
-                    vehicle = self.scenario.train.vehicles[target]
+                    vehicle = self.scenario.train.rigid_cars[target]
                     lever = self._levers_by_vehicle[target, pattern]
                     block[nodes[column, corner], 3 * target : 3 * target + 3] -= (
                         vehicle.wheel_stiffness * weight * lever
