@@ -68,6 +68,8 @@ RUN_KEYS = {
     "spectral_radius",
     "gravity",
     "contact_stiffness",
+    "contact",
+    "contact_damping",
     "run_out",
     "initial",
 }
@@ -239,6 +241,9 @@ def crossing_from_document(document: Mapping[str, Any]) -> CrossingScenario:
                           "acceleration"),
             contact_stiffness=None if contact is None else to_si(
                 "run.contact_stiffness", contact, "stiffness"),
+            contact=run.get("contact", "linear"),
+            contact_damping=to_si("run.contact_damping", run.get("contact_damping", "0 N*s/m"),
+                                  "damping"),
             run_out=to_si("run.run_out", run.get("run_out", "0 m"), "length"),
             initial=run.get("initial", "rest"),
             sections=sections,

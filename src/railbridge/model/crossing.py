@@ -20,6 +20,10 @@ def _default_rule() -> GeneralizedAlpha:
     return GeneralizedAlpha.from_spectral_radius(0.8)
 
 
+ContactLaw = Literal["linear", "linear-unilateral", "hertz"]
+#: The wheel–rail contact laws (see :class:`CrossingScenario`).
+CONTACT_LAWS: tuple[ContactLaw, ...] = ("linear", "linear-unilateral", "hertz")
+
 #: What a section's name may be: it heads a row of the report and names history columns.
 SECTION_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,39}")
 
@@ -110,8 +114,15 @@ class CrossingScenario:
     gravity:
         ``g`` (m/s²).
     contact_stiffness:
-        Wheel–rail contact spring (N/m); ``None``: Hertz's law linearised at each wheel's
-        static load (:mod:`railbridge.assembly.coupled`).
+        Wheel–rail contact spring (N/m) of the linear laws; ``None``: Hertz's law linearised
+        at each wheel's static load (:mod:`railbridge.assembly.coupled`).
+    contact:
+        The contact law (:data:`CONTACT_LAWS`): ``"linear"``, a spring that holds every wheel
+        on the rail (it may pull: a negative force is reported as a separation, not
+        simulated); ``"linear-unilateral"``, the same spring but a wheel leaves the rail when
+        its force would go negative; ``"hertz"``, Hertz's law ``P = (δ/G)^{3/2}``, unilateral.
+    contact_damping:
+        A viscous contact damper (N s/m) in parallel with the law, acting only in contact.
     run_out:
         How far past the structure's far end the last axle runs (m).
     initial:
@@ -137,6 +148,8 @@ class CrossingScenario:
     integrator: GeneralizedAlpha = field(default_factory=_default_rule)
     gravity: float = STANDARD_GRAVITY
     contact_stiffness: float | None = None
+    contact: ContactLaw = "linear"
+    contact_damping: float = 0.0
     run_out: float = 0.0
     initial: Literal["rest", "static"] = "rest"
     sections: tuple[Section, ...] = ()
@@ -163,6 +176,15 @@ class CrossingScenario:
         non_negative("run_out", self.run_out)
         if self.contact_stiffness is not None:
             positive("contact_stiffness", self.contact_stiffness)
+        if self.contact not in CONTACT_LAWS:
+            raise InputError("contact", self.contact, f"one of {', '.join(CONTACT_LAWS)}")
+        if self.contact == "hertz" and self.contact_stiffness is not None:
+            raise InputError(
+                "contact_stiffness",
+                self.contact_stiffness,
+                "no contact_stiffness with contact 'hertz' (its stiffness follows the load)",
+            )
+        non_negative("contact_damping", self.contact_damping)
         check_sections(self.sections, self.structure)
         if self.initial not in ("rest", "static"):
             raise InputError("initial", self.initial, "'rest' or 'static'")
