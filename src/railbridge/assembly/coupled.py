@@ -41,9 +41,11 @@ import scipy.sparse
 from numpy.typing import NDArray
 
 from railbridge.assembly.dofs import DofMap
+from railbridge.assembly.laws import LINEAR, ElementLaws
 from railbridge.assembly.structure import Sparse, StructureSystem, rail_shares
-from railbridge.assembly.vehicles import VehicleBlock
+from railbridge.assembly.vehicles import SpringRow, VehicleBlock
 from railbridge.errors import InputError
+from railbridge.model.crossing import CONTACT_LAWS, ContactLaw
 from railbridge.profiles.irregularity import Irregularity
 
 Array = NDArray[np.float64]
@@ -54,7 +56,8 @@ FREIGHT_WHEEL_RADIUS = 0.4572
 
 
 def hertz_coefficient(radius: float) -> float:
-    """``G = 4.57·10⁻⁸ R^{-0.149}`` (m·N^{-2/3}) of a new conical tread (Jenkins et al. 1974)."""
+    """``G = 4.57·10⁻⁸ R^{-0.149}`` (m·N^{-2/3}) of a new conical tread of rolling radius
+    ``radius`` (m) (Jenkins et al. 1974)."""
     return float(4.57e-8 * radius**-0.149)
 
 
@@ -74,9 +77,14 @@ class Wheels:
     rail, distance, static_load, unsprung_mass, vehicle, axle:
         As in :class:`~railbridge.assembly.vehicles.WheelRow`.
     contact_stiffness, contact_damping:
-        ``k_c`` and ``c_c`` of each wheel (0 for a moving force).
+        ``k_c`` and ``c_c`` of each wheel (0 for a moving force); under Hertz's law ``k_c``
+        is its slope at the static load.
     shares:
         ``(wheels, 2)``: chord 1 and chord 2 shares of a load on the wheel's rail.
+    law:
+        The contact law of the wheels (:mod:`railbridge.assembly.laws` code).
+    hertz:
+        ``G`` of each wheel (m N^{-2/3}), from its radius.
     """
 
     dof: IndexArray
@@ -89,6 +97,8 @@ class Wheels:
     contact_stiffness: Array
     contact_damping: Array
     shares: Array
+    law: int = LINEAR
+    hertz: Array = field(default_factory=lambda: np.zeros(0))
 
     @property
     def count(self) -> int:
@@ -99,6 +109,48 @@ class Wheels:
         """``x_i = V t - distance_i`` (rows: times)."""
         t = np.asarray(time, dtype=float)
         return np.asarray(speed * t[..., None] - self.distance, dtype=float)
+
+
+@dataclass(frozen=True)
+class Wedges:
+    """The friction wedges of every vehicle as force elements (see
+    :class:`~railbridge.assembly.vehicles.WedgeRow`), their strokes ``s = Σ lever q[dofs]``
+    over global degrees of freedom (rows padded with index 0 and lever 0)."""
+
+    labels: tuple[str, ...]
+    dofs: IndexArray
+    lever: Array
+    control_force: Array
+    control_stiffness: Array
+    compression_ratio: Array
+    extension_ratio: Array
+    stick_stiffness: Array
+
+    @property
+    def count(self) -> int:
+        """Number of wedge elements (two per three-piece truck)."""
+        return len(self.labels)
+
+    @classmethod
+    def of(cls, vehicles: tuple[VehicleBlock, ...], offsets: list[int]) -> Wedges:
+        """The wedges of ``vehicles`` whose blocks start at ``offsets``."""
+        rows = [(o, w) for o, v in zip(offsets, vehicles, strict=True) for w in v.wedges]
+        width = max((len(w.dofs) for _, w in rows), default=1)
+        dofs = np.zeros((len(rows), width), dtype=int)
+        lever = np.zeros((len(rows), width))
+        for i, (offset, row) in enumerate(rows):
+            dofs[i, : len(row.dofs)] = np.asarray(row.dofs) + offset
+            lever[i, : len(row.lever)] = row.lever
+        return cls(
+            labels=tuple(w.label for _, w in rows),
+            dofs=dofs,
+            lever=lever,
+            control_force=np.array([w.control_force for _, w in rows], dtype=float),
+            control_stiffness=np.array([w.control_stiffness for _, w in rows], dtype=float),
+            compression_ratio=np.array([w.compression_ratio for _, w in rows], dtype=float),
+            extension_ratio=np.array([w.extension_ratio for _, w in rows], dtype=float),
+            stick_stiffness=np.array([w.stick_stiffness for _, w in rows], dtype=float),
+        )
 
 
 @dataclass(frozen=True)
@@ -120,7 +172,13 @@ class CoupledSystem:
     irregularity:
         What the wheels roll over (:mod:`railbridge.profiles.irregularity`): it enters each
         contact as ``δ_i = z_w - N_iᵀ u - r_i``, so the load gets ``q_i (e_w - N_i)`` with
-        ``q_i = k_c r_i + c_c ṙ_i``, tabulated with the kinematics.
+        ``q_i = k_c r_i + c_c ṙ_i``, tabulated with the kinematics (under a nonlinear
+        contact law ``r_i`` enters the law's compression instead).
+    wedges:
+        The friction wedges of the vehicles' three-piece trucks.
+    springs:
+        Every vehicle suspension spring over global degrees of freedom (label, dofs, lever,
+        stiffness, damping, static force), for the strokes and forces derived after a run.
     """
 
     dofs: DofMap
@@ -131,6 +189,36 @@ class CoupledSystem:
     damping: Sparse
     stiffness: Sparse
     irregularity: Irregularity = field(default_factory=Irregularity)
+    wedges: Wedges = field(default_factory=lambda: Wedges.of((), []))
+    springs: tuple[SpringRow, ...] = ()
+
+    @property
+    def element_count(self) -> int:
+        """The force elements of a nonlinear step: the wheels with a degree of freedom, then
+        the wedges."""
+        return int(np.count_nonzero(self.wheels.dof >= 0)) + self.wedges.count
+
+    def element_laws(self) -> ElementLaws:
+        """The laws of the force elements (:mod:`railbridge.assembly.laws`)."""
+        wheels, wedges = self.wheels, self.wedges
+        on = wheels.dof >= 0
+        return ElementLaws(
+            law=wheels.law,
+            stiffness=np.ascontiguousarray(wheels.contact_stiffness[on]),
+            damping=np.ascontiguousarray(wheels.contact_damping[on]),
+            hertz=np.ascontiguousarray(wheels.hertz[on]),
+            static_load=np.ascontiguousarray(wheels.static_load[on]),
+            control_force=wedges.control_force,
+            control_stiffness=wedges.control_stiffness,
+            compression_ratio=wedges.compression_ratio,
+            extension_ratio=wedges.extension_ratio,
+            stick_stiffness=wedges.stick_stiffness,
+        )
+
+    @property
+    def nonlinear(self) -> bool:
+        """Whether a step needs an iteration: a contact that can separate or friction."""
+        return self.wheels.law != LINEAR or self.wedges.count > 0
 
     @property
     def size(self) -> int:
@@ -148,12 +236,16 @@ def couple(
     vehicles: tuple[VehicleBlock, ...],
     contact_stiffness: float | None = None,
     contact_damping: float = 0.0,
+    contact: ContactLaw = "linear",
 ) -> CoupledSystem:
     """Put ``structure`` and ``vehicles`` into one system.
 
     ``contact_stiffness`` (N/m) applies to every wheel; ``None`` takes Hertz's law linearised
-    at each wheel's static load (module docstring).
+    at each wheel's static load (module docstring). ``contact`` is the law
+    (:data:`~railbridge.model.crossing.CONTACT_LAWS`, :mod:`railbridge.assembly.laws`).
     """
+    if contact not in CONTACT_LAWS:
+        raise InputError("contact", contact, f"one of {', '.join(CONTACT_LAWS)}")
     if not vehicles:
         raise InputError("train", "no vehicles", "at least one vehicle")
     if contact_stiffness is not None and not contact_stiffness > 0.0:
@@ -174,9 +266,10 @@ def couple(
         dtype=int,
     )
     static = np.array([row.static_load for row in rows], dtype=float)
+    hertz = np.array([hertz_coefficient(row.radius) for row in rows], dtype=float)
     has_dof = dof >= 0
     if contact_stiffness is None:
-        stiffness = np.where(has_dof, linearised_hertz_stiffness(static), 0.0)
+        stiffness = np.where(has_dof, 1.5 * np.cbrt(static) / hertz, 0.0)
     else:
         stiffness = np.where(has_dof, contact_stiffness, 0.0)
     damping = np.where(has_dof, contact_damping, 0.0)
@@ -192,6 +285,8 @@ def couple(
         contact_stiffness=stiffness,
         contact_damping=damping,
         shares=rail_shares(structure.structure, rail),
+        law=CONTACT_LAWS.index(contact),
+        hertz=hertz,
     )
     vehicle_mass = scipy.sparse.block_diag([v.mass for v in vehicles])
     vehicle_damping = scipy.sparse.block_diag([v.damping for v in vehicles])
@@ -202,7 +297,21 @@ def couple(
     contact_c = scipy.sparse.coo_matrix(
         (damping[has_dof], (dof[has_dof], dof[has_dof])), shape=(dofs.size, dofs.size)
     )
+    springs = tuple(
+        SpringRow(
+            label=row.label,
+            dofs=tuple(offsets[index] + d for d in row.dofs),
+            lever=row.lever,
+            stiffness=row.stiffness,
+            damping=row.damping,
+            static=row.static,
+        )
+        for index, vehicle in enumerate(vehicles)
+        for row in vehicle.springs
+    )
     return CoupledSystem(
+        wedges=Wedges.of(vehicles, offsets),
+        springs=springs,
         dofs=dofs,
         structure=structure,
         vehicles=vehicles,

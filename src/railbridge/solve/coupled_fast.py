@@ -35,7 +35,16 @@ from numpy.typing import NDArray
 from railbridge.assembly.coupled import CoupledSystem
 from railbridge.errors import SimulationError
 from railbridge.model.integration import GeneralizedAlpha
-from railbridge.solve.coupled_kernel import Band, Constants, Csr, State, advance
+from railbridge.solve.coupled_kernel import (
+    Band,
+    Constants,
+    Csr,
+    Elements,
+    Memory,
+    State,
+    advance,
+    advance_nonlinear,
+)
 from railbridge.solve.coupled_loop import (
     CHUNK,
     AlphaStep,
@@ -44,6 +53,14 @@ from railbridge.solve.coupled_loop import (
     check_finite,
     initial_acceleration,
     wheel_load,
+)
+from railbridge.solve.coupled_nonlinear import (
+    MAX_ITERATIONS,
+    TOLERANCE,
+    directions,
+    element_forces,
+    irregularity_of,
+    static_loads,
 )
 from railbridge.solve.excitation import tabulate
 
@@ -206,25 +223,41 @@ def integrate_fast(
     zdot = np.empty((steps + 1, n))
     zddot = np.empty((steps + 1, n))
     start = tabulate(system, speed, dt, 0, 1)
-    load = wheel_load(system, start, 0)
     u, v = (np.zeros(n), np.zeros(n)) if initial is None else (initial[0].copy(), initial[1].copy())
-    internal = internal_force(u, v, start.index[0][coupled], start.weight[0][coupled])
+    elements = memory = None
+    if system.nonlinear:
+        elements, memory, internal, load = _elements(system, s, vehicle_inverse, start, u, v)
+        internal = internal + np.asarray(stiffness0 @ u + damping0 @ v, dtype=np.float64)
+    else:
+        load = wheel_load(system, start, 0)
+        internal = internal_force(u, v, start.index[0][coupled], start.weight[0][coupled])
     a = initial_acceleration(mass, load - internal)
     z[0], zdot[0], zddot[0] = u, v, a
     state = State(u, v, a, internal, load, np.asarray(mass @ a, dtype=np.float64))
     done = 0
+    iterations = 0
     while done < steps:
         count = min(CHUNK, steps - done)
         table = tabulate(system, speed, dt, done, count + 1)  # row 0: the step done last
-        failed = advance(
-            constants,
-            np.ascontiguousarray(table.index, dtype=np.int64),
-            np.ascontiguousarray(table.weight),
-            np.ascontiguousarray(table.irregular_load),
-            state,
-            (z, zdot, zddot),
-            done,
-        )
+        index = np.ascontiguousarray(table.index, dtype=np.int64)
+        weight = np.ascontiguousarray(table.weight)
+        if elements is not None and memory is not None:
+            elevation = np.ascontiguousarray(np.stack([table.elevation, table.elevation_rate]))
+            failed, used = advance_nonlinear(
+                constants, elements, index, weight, elevation, state, memory,
+                (z, zdot, zddot), done,
+            )  # fmt: skip
+            iterations += used
+            if failed < 0:
+                raise SimulationError(
+                    f"the contact and friction forces did not converge at t = "
+                    f"{-failed * dt:.6g} s; reduce the time step"
+                )
+        else:
+            failed = advance(
+                constants, index, weight, np.ascontiguousarray(table.irregular_load), state,
+                (z, zdot, zddot), done,
+            )  # fmt: skip
         if failed:
             check_finite(system, np.full(n, np.nan), failed * dt, limit)
         done += count
@@ -232,3 +265,47 @@ def integrate_fast(
             progress(done / steps)
     time = np.asarray(np.arange(steps + 1) * dt, dtype=np.float64)
     return Histories(time, z, zdot, zddot)
+
+
+def _elements(
+    system: CoupledSystem,
+    s: int,
+    vehicle_inverse: Array,
+    start: Any,
+    u: Array,
+    v: Array,
+) -> tuple[Elements, Memory, Array, Array]:
+    """The kernel's element bundle, the elements' memory at the start (the wedges' slips
+    set so that they start without friction) and their part ``G φ`` of the internal force,
+    and the static loads at step 0."""
+    wheels = system.wheels
+    coupled = np.flatnonzero(wheels.dof >= 0)
+    wedges = system.wedges
+    m = system.element_count
+    width = max(1, wedges.dofs.shape[1])
+    dofs = np.zeros((m, width), dtype=np.int64)
+    lever = np.zeros((m, width))
+    dofs[: coupled.size, 0] = wheels.dof[coupled]
+    lever[: coupled.size, 0] = 1.0
+    dofs[coupled.size :, : wedges.dofs.shape[1]] = wedges.dofs
+    lever[coupled.size :, : wedges.lever.shape[1]] = wedges.lever
+    local = np.zeros((system.size - s, m))
+    for k in range(m):
+        used = lever[k] != 0.0  # rows are padded with lever 0
+        np.add.at(local[:, k], dofs[k][used] - s, lever[k][used])
+    columns = vehicle_inverse @ local
+    g = directions(system, start.index[0], start.weight[0])
+    r, rate = irregularity_of(system, start, 0)
+    slip = np.ascontiguousarray((g.T @ u)[coupled.size :], dtype=np.float64)
+    state = element_forces(system, g.T @ u - r, g.T @ v - rate, 0.0, slip)
+    elements = Elements(
+        laws=system.element_laws(),
+        dofs=dofs,
+        lever=lever,
+        vehicle_block=np.ascontiguousarray(local.T @ columns),
+        vehicle_columns=np.ascontiguousarray(columns),
+        control=np.array([TOLERANCE, float(MAX_ITERATIONS)]),
+    )
+    memory = Memory(np.ascontiguousarray(state.force), slip)
+    internal = np.asarray(g @ state.force, dtype=np.float64)
+    return elements, memory, internal, static_loads(system, start, 0)

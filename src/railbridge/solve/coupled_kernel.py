@@ -23,6 +23,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from railbridge.assembly.laws import ElementLaws, evaluate
+
 Array = NDArray[np.float64]
 IndexArray = NDArray[np.int64]
 
@@ -164,6 +166,190 @@ def _cholesky_solve(factor: Array, rhs: Array) -> Array:  # pragma: no cover - c
 
 
 @njit(cache=True)
+def _step_load(
+    c: Constants, idx: IndexArray, w: Array, q_row: Array, new_load: Array
+) -> None:  # pragma: no cover - compiled
+    """``f_{n+1} = Σ_i (P_i - q_i) N_i + q_i e_w``: the wheels' static loads and what the
+    irregularity does through each linear contact (``q_row`` zero under a nonlinear law)."""
+    new_load[:] = 0.0
+    for i in range(idx.shape[0]):
+        for q in range(idx.shape[1]):
+            new_load[idx[i, q]] += w[i, q] * (c.static_load[i] - q_row[i])
+    for j in range(c.coupled.size):  # the irregularity pushes each wheel down into its dip
+        new_load[c.wheel_dof[j]] += q_row[c.coupled[j]]
+
+
+@njit(cache=True)
+def _step_rhs(
+    c: Constants,
+    state: State,
+    new_load: Array,
+    contact_damping: bool,
+    idx: IndexArray,
+    w: Array,
+    work: Array,
+    product: Array,
+    rhs: Array,
+) -> None:  # pragma: no cover - compiled
+    """The generalized-α right-hand side (:meth:`railbridge.solve.coupled_loop.AlphaStep.rhs`),
+    with the linear contacts' damping when ``contact_damping``; leaves the damping's history
+    vector in ``work``."""
+    am, af, beta, gamma, dt = c.rule[0], c.rule[1], c.rule[2], c.rule[3], c.rule[4]
+    u, v, a, internal, load = state.displacement, state.velocity, state.acceleration, \
+        state.internal, state.load  # fmt: skip
+    n = u.size
+    for k in range(n):
+        rhs[k] = (1.0 - af) * new_load[k] + af * load[k] - af * internal[k]
+    for k in range(n):  # M (-α_m a + (1-α_m)((u + Δt v)/(βΔt²) + (1/2β - 1) a))
+        inertia = (u[k] + dt * v[k]) / (beta * dt * dt) + (0.5 / beta - 1.0) * a[k]
+        work[k] = (1.0 - am) * inertia - am * a[k]
+    _matvec(c.mass, work, product)
+    for k in range(n):
+        rhs[k] += product[k]
+        work[k] = gamma / (beta * dt) * u[k] - (1.0 - gamma / beta) * v[k]
+        work[k] -= dt * (1.0 - 0.5 * gamma / beta) * a[k]
+    _matvec(c.damping, work, product)
+    if contact_damping:
+        _contact(c, work, idx, w, c.contact_damping, product)
+    for k in range(n):
+        rhs[k] += (1.0 - af) * product[k]
+
+
+@njit(cache=True)
+def _base_solve(c: Constants, rhs: Array, solved: Array, x: Array) -> None:  # pragma: no cover
+    """``x = A₀⁻¹ rhs``: the structure's banded factor and the vehicles' inverse."""
+    s = c.band.rows.shape[0]
+    _banded_solve(c.band, rhs[:s], solved)
+    x[:s] = solved
+    x[s:] = c.vehicle_inverse @ rhs[s:]
+
+
+class Coupling(NamedTuple):
+    """Work arrays of :func:`_structure_coupling`, kept from step to step: the 4 x 4 blocks of
+    ``touch`` between every two wheels' degrees of freedom (a wheel stays on one element for
+    tens of steps, so a block is gathered again only when one of its two wheels has moved
+    onto another element since)."""
+
+    rows: IndexArray
+    weights: Array
+    active: IndexArray
+    blocks: Array
+    held: IndexArray
+    changed: IndexArray
+    filled: IndexArray
+
+
+@njit(cache=True)
+def _coupling(wheels: int, width: int) -> Coupling:  # pragma: no cover - compiled
+    return Coupling(
+        np.empty((wheels, width), dtype=np.int64),
+        np.empty((wheels, width)),
+        np.empty(wheels, dtype=np.int64),
+        np.empty((wheels, wheels, width, width)),
+        np.full((wheels, width), -1, dtype=np.int64),
+        np.zeros(wheels, dtype=np.int64),  # the step a wheel's rows last changed
+        np.full((wheels, wheels), -1, dtype=np.int64),  # the step a block was gathered
+    )
+
+
+@njit(cache=True)
+def _structure_coupling(
+    c: Constants, idx: IndexArray, w: Array, row: int, work: Coupling, out: Array
+) -> None:  # pragma: no cover - compiled
+    """``out[i, j] += N_iᵀ A₀⁻¹ N_j`` between the coupled wheels on the structure."""
+    width = idx.shape[1]
+    wheels = c.coupled.size
+    rows, weights, active = work.rows, work.weights, work.active
+    blocks, held, changed, filled = work.blocks, work.held, work.changed, work.filled
+    on = 0
+    for i in range(wheels):
+        wheel = c.coupled[i]
+        used = False
+        for p in range(width):
+            rows[i, p] = c.position[idx[wheel, p]]
+            weights[i, p] = w[wheel, p]
+            if w[wheel, p] != 0.0:
+                used = True
+            if rows[i, p] != held[i, p]:
+                changed[i] = row
+                held[i, p] = rows[i, p]
+        if used:
+            active[on] = i
+            on += 1
+    # N_iᵀ A0⁻¹ N_j between them; symmetric, so the upper triangle is mirrored
+    for ii in range(on):
+        i = active[ii]
+        for jj in range(ii, on):
+            j = active[jj]
+            block = blocks[i, j]
+            if filled[i, j] < changed[i] or filled[i, j] < changed[j]:
+                filled[i, j] = row
+                for p in range(width):
+                    line = c.touch[rows[i, p]]
+                    for q in range(width):
+                        block[p, q] = line[rows[j, q]]
+            total = 0.0
+            for p in range(width):
+                part = 0.0
+                for q in range(width):
+                    part += weights[j, q] * block[p, q]
+                total += weights[i, p] * part
+            out[i, j] += total
+            if j != i:
+                out[j, i] += total
+
+
+@njit(cache=True)
+def _finish_step(
+    c: Constants,
+    x: Array,
+    state: State,
+    new_load: Array,
+    previous_load: Array,
+    product: Array,
+    histories: tuple[Array, Array, Array],
+    step: int,
+) -> bool:  # pragma: no cover - compiled
+    """Newmark's relations (``AlphaStep.update``) for ``z_{n+1} = x``, the new internal force
+    from the equilibrium just enforced, and the histories' row ``step``; False if the
+    solution diverged (the state is then partly updated)."""
+    am, af, beta, gamma, dt, limit = (
+        c.rule[0], c.rule[1], c.rule[2], c.rule[3], c.rule[4], c.rule[5],
+    )  # fmt: skip
+    u, v, a, internal, load, mass_acceleration = state
+    n = u.size
+    s = c.band.rows.shape[0]
+    for k in range(n):
+        a_new = (x[k] - u[k] - dt * v[k]) / (beta * dt * dt) - (0.5 / beta - 1.0) * a[k]
+        v[k] = v[k] + dt * ((1.0 - gamma) * a[k] + gamma * a_new)
+        a[k] = a_new
+        u[k] = x[k]
+        previous_load[k] = load[k]
+        load[k] = new_load[k]
+    for k in range(n):
+        if not np.isfinite(u[k]) or (k < s and abs(u[k]) > limit):
+            return False
+    # g_{n+1} = K z + C ż (contact and friction forces included) from the equilibrium just
+    # enforced (module railbridge.model.integration): (1-α_m) M a_{n+1} + α_m M a_n
+    # + (1-α_f) g_{n+1} + α_f g_n = (1-α_f) f_{n+1} + α_f f_n, with M a_n kept from before
+    _matvec(c.mass, a, product)
+    for k in range(n):
+        internal[k] = (
+            (1.0 - af) * load[k]
+            + af * previous_load[k]
+            - (1.0 - am) * product[k]
+            - am * mass_acceleration[k]
+            - af * internal[k]
+        ) / (1.0 - af)
+        mass_acceleration[k] = product[k]
+    z, zdot, zddot = histories
+    z[step] = u
+    zdot[step] = v
+    zddot[step] = a
+    return True
+
+
+@njit(cache=True)
 def advance(
     c: Constants,
     index: IndexArray,
@@ -178,20 +364,12 @@ def advance(
     step done last), writing rows ``first + 1 ...`` of ``histories``.
     Returns 0, or the number of the step whose solution diverged (the state is then that
     of the step before)."""
-    am, af, beta, gamma, dt, limit = (
-        c.rule[0],
-        c.rule[1],
-        c.rule[2],
-        c.rule[3],
-        c.rule[4],
-        c.rule[5],
-    )
-    u, v, a, internal, load, mass_acceleration = state
-    previous_load = np.empty(u.size)
-    z, zdot, zddot = histories
+    u = state.displacement
     n = u.size
     s = c.band.rows.shape[0]
     wheels = c.coupled.size
+    previous_load = np.empty(n)
+    new_load = np.empty(n)
     work = np.empty(n)
     product = np.empty(n)
     rhs = np.empty(n)
@@ -200,17 +378,7 @@ def advance(
     solved = np.empty(s)
     g = np.empty(wheels)
     schur = np.empty((wheels, wheels))
-    width = index.shape[2]
-    rows = np.empty((wheels, width), dtype=np.int64)
-    weights = np.empty((wheels, width))
-    active = np.empty(wheels, dtype=np.int64)
-    # The 4 x 4 blocks of ``touch`` between every two wheels' degrees of freedom, kept from
-    # step to step: a wheel stays on one element for tens of steps, so a block is gathered
-    # again only when one of its two wheels has moved onto another element since.
-    blocks = np.empty((wheels, wheels, width, width))
-    held = np.full((wheels, width), -1, dtype=np.int64)
-    changed = np.zeros(wheels, dtype=np.int64)  # the step a wheel's rows last changed
-    filled = np.full((wheels, wheels), -1, dtype=np.int64)  # the step a block was gathered
+    coupling = _coupling(wheels, index.shape[2])
     has_damping = False
     for j in range(wheels):
         if c.contact_damping[j] != 0.0:
@@ -218,33 +386,9 @@ def advance(
     for row in range(1, index.shape[0]):
         idx = index[row]
         w = weight[row]
-        new_load = np.zeros(n)
-        q_row = irregular[row]
-        for i in range(idx.shape[0]):
-            for q in range(idx.shape[1]):
-                new_load[idx[i, q]] += w[i, q] * (c.static_load[i] - q_row[i])
-        for j in range(wheels):  # the irregularity pushes each wheel down into its dip
-            new_load[c.wheel_dof[j]] += q_row[c.coupled[j]]
-        # right-hand side (railbridge.solve.coupled_loop.AlphaStep.rhs)
-        for k in range(n):
-            rhs[k] = (1.0 - af) * new_load[k] + af * load[k] - af * internal[k]
-        for k in range(n):  # M (-α_m a + (1-α_m)((u + Δt v)/(βΔt²) + (1/2β - 1) a))
-            inertia = (u[k] + dt * v[k]) / (beta * dt * dt) + (0.5 / beta - 1.0) * a[k]
-            work[k] = (1.0 - am) * inertia - am * a[k]
-        _matvec(c.mass, work, product)
-        for k in range(n):
-            rhs[k] += product[k]
-            work[k] = gamma / (beta * dt) * u[k] - (1.0 - gamma / beta) * v[k]
-            work[k] -= dt * (1.0 - 0.5 * gamma / beta) * a[k]
-        _matvec(c.damping, work, product)
-        if has_damping:
-            _contact(c, work, idx, w, c.contact_damping, product)
-        for k in range(n):
-            rhs[k] += (1.0 - af) * product[k]
-        # x = A0⁻¹ rhs
-        _banded_solve(c.band, rhs[:s], solved)
-        x[:s] = solved
-        x[s:] = c.vehicle_inverse @ rhs[s:]
+        _step_load(c, idx, w, irregular[row], new_load)
+        _step_rhs(c, state, new_load, has_damping, idx, w, work, product, rhs)
+        _base_solve(c, rhs, solved, x)
         # S = D⁻¹ + Gᵀ A0⁻¹ G and Gᵀ A0⁻¹ rhs
         for i in range(wheels):
             wheel = c.coupled[i]
@@ -252,43 +396,7 @@ def advance(
             for j in range(wheels):
                 schur[i, j] = c.vehicle_block[i, j]
             schur[i, i] += c.inverse_d[i]
-        # the wheels on the structure, their rows of ``touch`` and weights, once per step
-        on = 0
-        for i in range(wheels):
-            wheel = c.coupled[i]
-            used = False
-            for p in range(width):
-                rows[i, p] = c.position[idx[wheel, p]]
-                weights[i, p] = w[wheel, p]
-                if w[wheel, p] != 0.0:
-                    used = True
-                if rows[i, p] != held[i, p]:
-                    changed[i] = row
-                    held[i, p] = rows[i, p]
-            if used:
-                active[on] = i
-                on += 1
-        # N_iᵀ A0⁻¹ N_j between them; S is symmetric, so the upper triangle is mirrored
-        for ii in range(on):
-            i = active[ii]
-            for jj in range(ii, on):
-                j = active[jj]
-                block = blocks[i, j]
-                if filled[i, j] < changed[i] or filled[i, j] < changed[j]:
-                    filled[i, j] = row
-                    for p in range(width):
-                        line = c.touch[rows[i, p]]
-                        for q in range(width):
-                            block[p, q] = line[rows[j, q]]
-                total = 0.0
-                for p in range(width):
-                    part = 0.0
-                    for q in range(width):
-                        part += weights[j, q] * block[p, q]
-                    total += weights[i, p] * part
-                schur[i, j] += total
-                if j != i:
-                    schur[j, i] += total
+        _structure_coupling(c, idx, w, row, coupling, schur)
         # S is symmetric positive definite: Cholesky, then two triangular solves
         factor = np.asarray(np.linalg.cholesky(schur), dtype=np.float64)
         correction = _cholesky_solve(factor, g)
@@ -301,32 +409,193 @@ def advance(
         for k in range(s):
             x[k] -= solved[k]
         x[s:] -= c.vehicle_columns @ correction
-        # Newmark's relations (AlphaStep.update)
-        step = first + row
-        for k in range(n):
-            a_new = (x[k] - u[k] - dt * v[k]) / (beta * dt * dt) - (0.5 / beta - 1.0) * a[k]
-            v[k] = v[k] + dt * ((1.0 - gamma) * a[k] + gamma * a_new)
-            a[k] = a_new
-            u[k] = x[k]
-            previous_load[k] = load[k]
-            load[k] = new_load[k]
-        for k in range(n):
-            if not np.isfinite(u[k]) or (k < s and abs(u[k]) > limit):
-                return step
-        # g_{n+1} = K z + C ż from the equilibrium just enforced (module
-        # railbridge.model.integration): (1-α_m) M a_{n+1} + α_m M a_n + (1-α_f) g_{n+1}
-        # + α_f g_n = (1-α_f) f_{n+1} + α_f f_n, with M a_n kept from the step before
-        _matvec(c.mass, a, product)
-        for k in range(n):
-            internal[k] = (
-                (1.0 - af) * load[k]
-                + af * previous_load[k]
-                - (1.0 - am) * product[k]
-                - am * mass_acceleration[k]
-                - af * internal[k]
-            ) / (1.0 - af)
-            mass_acceleration[k] = product[k]
-        z[step] = u
-        zdot[step] = v
-        zddot[step] = a
+        if not _finish_step(c, x, state, new_load, previous_load, product, histories, first + row):
+            return first + row
     return 0
+
+
+class Elements(NamedTuple):
+    """The force elements of a nonlinear system (:mod:`railbridge.solve.coupled_nonlinear`):
+    the coupled wheels, then the wedges.
+
+    ``dofs``/``lever`` give each element's vehicle part ``g_vᵀ z = Σ lever z[dofs]`` (a wheel:
+    its own degree of freedom with lever 1; the structure part ``-N_iᵀ u`` of a wheel comes
+    from the step's tables); ``vehicle_block = G_vᵀ A_v⁻¹ G_v`` and ``vehicle_columns =
+    A_v⁻¹ G_v``; ``control = (tolerance, most iterations)``."""
+
+    laws: ElementLaws
+    dofs: IndexArray
+    lever: Array
+    vehicle_block: Array
+    vehicle_columns: Array
+    control: Array
+
+
+class Memory(NamedTuple):
+    """What the elements carry from step to step: their forces ``φ`` and the wedges' slips."""
+
+    force: Array
+    slip: Array
+
+
+@njit(cache=True)
+def _project(
+    c: Constants, e: Elements, x: Array, idx: IndexArray, w: Array, out: Array
+) -> None:  # pragma: no cover - compiled
+    """``out = Gᵀ x``: each element's vehicle part, less the rail under each wheel."""
+    for k in range(out.size):
+        total = 0.0
+        for p in range(e.dofs.shape[1]):
+            total += e.lever[k, p] * x[e.dofs[k, p]]
+        out[k] = total
+    for i in range(c.coupled.size):
+        out[i] -= _rail(x, idx, w, c.coupled[i])
+
+
+@njit(cache=True)
+def advance_nonlinear(
+    c: Constants,
+    e: Elements,
+    index: IndexArray,
+    weight: Array,
+    elevation: Array,
+    state: State,
+    memory: Memory,
+    histories: tuple[Array, Array, Array],
+    first: int,
+) -> tuple[int, int]:  # pragma: no cover - compiled
+    """As :func:`advance` for a system with nonlinear force elements, ``elevation`` holding
+    ``(r, ṙ)`` of every wheel (``(2, steps, wheels)``).
+
+    Each step: ``x₀ = A₀⁻¹ b``; the elements' strokes ``y = Gᵀ z`` then solve the small
+    system ``y = Gᵀ x₀ - (1-α_f) H φ(y)``, ``H = Gᵀ A₀⁻¹ G``, by Newton's method (its
+    Jacobian ``I + H D`` in the symmetric form ``I + D^{1/2} H D^{1/2}``, factorized when
+    the tangents ``D`` change by more than a quarter, else reused); then ``z = x₀ - A₀⁻¹ G
+    (1-α_f) φ``. Returns ``(0, iterations)``, ``(step, ·)`` for a step that diverged, or
+    ``(-step, ·)`` for one whose iteration did not converge."""
+    af, beta, gamma, dt = c.rule[1], c.rule[2], c.rule[3], c.rule[4]
+    c1 = gamma / (beta * dt)
+    tolerance = e.control[0]
+    most = int(e.control[1])
+    u, v, a = state.displacement, state.velocity, state.acceleration
+    n = u.size
+    s = c.band.rows.shape[0]
+    wheels = c.coupled.size
+    m = e.dofs.shape[0]
+    wedges = m - wheels
+    previous_load = np.empty(n)
+    new_load = np.empty(n)
+    work = np.empty(n)
+    product = np.empty(n)
+    rhs = np.empty(n)
+    x = np.empty(n)
+    history = np.empty(n)
+    spread = np.empty(s)
+    solved = np.empty(s)
+    zero = np.zeros(index.shape[1])
+    h = np.empty((m, m))
+    b = np.empty(m)
+    hb = np.empty(m)
+    y = np.empty(m)
+    stroke = np.empty(m)
+    rate = np.empty(m)
+    force = np.empty(m)
+    tangent = np.empty(m)
+    factored = np.full(m, -1.0)
+    root = np.empty(m)
+    residual = np.empty(m)
+    new_slip = np.empty(max(wedges, 0))
+    lam = np.empty(m)
+    jacobian = np.empty((m, m))
+    factor = np.eye(m)
+    coupling = _coupling(wheels, index.shape[2])
+    iterations = 0
+    for row in range(1, index.shape[0]):
+        idx = index[row]
+        w = weight[row]
+        _step_load(c, idx, w, zero, new_load)
+        _step_rhs(c, state, new_load, False, idx, w, work, product, rhs)
+        _base_solve(c, rhs, solved, x)
+        _project(c, e, x, idx, w, b)
+        for k in range(n):
+            history[k] = c1 * u[k] + (gamma / beta - 1.0) * v[k]
+            history[k] += dt * (0.5 * gamma / beta - 1.0) * a[k]
+        _project(c, e, history, idx, w, hb)
+        for i in range(m):
+            for j in range(m):
+                h[i, j] = e.vehicle_block[i, j]
+        _structure_coupling(c, idx, w, row, coupling, h)
+        # predictor: the elements' forces of the step before
+        for i in range(m):
+            total = 0.0
+            for j in range(m):
+                total += h[i, j] * memory.force[j]
+            y[i] = b[i] - (1.0 - af) * total
+        converged = False
+        fresh = True
+        for _ in range(most):
+            iterations += 1
+            for i in range(m):
+                stroke[i] = y[i]
+                rate[i] = c1 * y[i] - hb[i]
+            for i in range(wheels):
+                stroke[i] -= elevation[0, row, c.coupled[i]]
+                rate[i] -= elevation[1, row, c.coupled[i]]
+            evaluate(e.laws, stroke, rate, c1, memory.slip, force, tangent, new_slip)
+            size = 0.0
+            worst = 0.0
+            for i in range(m):
+                total = 0.0
+                for j in range(m):
+                    total += h[i, j] * force[j]
+                residual[i] = y[i] - b[i] + (1.0 - af) * total
+                worst = max(worst, abs(residual[i]))
+                size = max(size, abs(y[i]))
+            if worst <= tolerance * max(1.0, size):
+                converged = True
+                break
+            refactor = fresh
+            for i in range(m):
+                d = (1.0 - af) * max(tangent[i], 0.0)
+                if (d == 0.0) != (factored[i] == 0.0) or abs(d - factored[i]) > 0.25 * d:
+                    refactor = True
+            if refactor:
+                fresh = False
+                for i in range(m):
+                    factored[i] = (1.0 - af) * max(tangent[i], 0.0)
+                    root[i] = np.sqrt(factored[i])
+                for i in range(m):
+                    for j in range(m):
+                        jacobian[i, j] = root[i] * h[i, j] * root[j]
+                    jacobian[i, i] += 1.0
+                factor = np.asarray(np.linalg.cholesky(jacobian), dtype=np.float64)
+            for i in range(m):
+                lam[i] = -root[i] * residual[i]
+            weights = _cholesky_solve(factor, lam)
+            for i in range(m):
+                weights[i] *= root[i]
+            for i in range(m):
+                total = 0.0
+                for j in range(m):
+                    total += h[i, j] * weights[j]
+                y[i] += -residual[i] - total
+        if not converged:
+            return -(first + row), iterations
+        for i in range(m):
+            lam[i] = (1.0 - af) * force[i]
+            memory.force[i] = force[i]
+        for i in range(wedges):
+            memory.slip[i] = new_slip[i]
+        # z = x₀ - A₀⁻¹ G λ: +N_i λ_i on the structure, -A_v⁻¹ G_v λ on the vehicles
+        spread[:] = 0.0
+        for i in range(wheels):
+            wheel = c.coupled[i]
+            for p in range(idx.shape[1]):
+                spread[idx[wheel, p]] += w[wheel, p] * lam[i]
+        _banded_solve(c.band, spread, solved)
+        for k in range(s):
+            x[k] += solved[k]
+        x[s:] -= e.vehicle_columns @ lam
+        if not _finish_step(c, x, state, new_load, previous_load, product, histories, first + row):
+            return first + row, iterations
+    return 0, iterations

@@ -14,9 +14,18 @@ from railbridge.model.crossing import CrossingScenario
 from railbridge.results.crossing import Crossing
 from railbridge.solve.coupled_fast import integrate_fast
 from railbridge.solve.coupled_loop import Progress, integrate, static_start
+from railbridge.solve.coupled_nonlinear import integrate_nonlinear, static_start_nonlinear
 
-#: The solvers of a crossing, by name: both consume the same coupled system.
-SOLVERS = {"fast": integrate_fast, "reference": integrate}
+#: The solvers of a crossing, by name and by whether the system is nonlinear (a contact that
+#: can separate, friction wedges): each pair consumes the same coupled system.
+SOLVERS = {
+    ("fast", False): integrate_fast,
+    ("reference", False): integrate,
+    ("fast", True): integrate_fast,
+    ("reference", True): integrate_nonlinear,
+}
+#: The static start of each kind of system.
+STATIC_STARTS = {False: static_start, True: static_start_nonlinear}
 
 
 def check_mesh(scenario: CrossingScenario) -> None:
@@ -52,6 +61,8 @@ def coupled_system(scenario: CrossingScenario) -> CoupledSystem:
         build_structure(scenario.structure),
         vehicle_blocks(scenario.train, scenario.gravity),
         scenario.contact_stiffness,
+        scenario.contact_damping,
+        scenario.contact,
     )
     wheels = replace(system.wheels, distance=system.wheels.distance - scenario.start)
     return replace(system, wheels=wheels, irregularity=scenario.irregularity)
@@ -66,8 +77,8 @@ def simulate_crossing(
     low-rank update) or ``"reference"`` (:mod:`railbridge.solve.coupled_loop`: the full sparse
     matrix factorized every step); they agree to round-off.
     """
-    if solver not in SOLVERS:
-        raise InputError("solver", solver, f"one of {', '.join(SOLVERS)}")
+    if solver not in ("fast", "reference"):
+        raise InputError("solver", solver, "one of fast, reference")
     with one_blas_thread():  # the same bits from Python as from the command line
         return _simulate_crossing(scenario, progress, solver)
 
@@ -78,8 +89,8 @@ def _simulate_crossing(
     system = coupled_system(scenario)
     initial = None
     if scenario.initial == "static":
-        initial = static_start(system, scenario.speed, scenario.time_step)
-    histories = SOLVERS[solver](
+        initial = STATIC_STARTS[system.nonlinear](system, scenario.speed, scenario.time_step)
+    histories = SOLVERS[solver, system.nonlinear](
         system,
         scenario.speed,
         scenario.time_step,

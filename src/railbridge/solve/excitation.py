@@ -48,6 +48,8 @@ class Excitation:
         ``(steps, wheels)``: ``q_i = k_c r_i + c_c ṙ_i``, what it does through the contact.
     irregular_static:
         ``(steps, wheels)``: its static part ``k_c r_i`` alone (for a static solution).
+    elevation_rate:
+        ``(steps, wheels)``: ``ṙ_i = V dr/dx`` (m/s).
     """
 
     first: int
@@ -58,6 +60,7 @@ class Excitation:
     elevation: Array
     irregular_load: Array
     irregular_static: Array
+    elevation_rate: Array
 
 
 def tabulate(
@@ -73,6 +76,7 @@ def tabulate(
     elevation = np.zeros((count, wheels))
     load = np.zeros((count, wheels))
     static = np.zeros((count, wheels))
+    rate = np.zeros((count, wheels))
     irregularity = system.irregularity
     if not irregularity.is_smooth:
         table = system.wheels
@@ -80,7 +84,8 @@ def tabulate(
             positions, speed * time, table.vehicle, table.axle, table.rail
         )
         static = table.contact_stiffness * elevation
-        load = static + table.contact_damping * speed * slope
+        rate = speed * slope
+        load = static + table.contact_damping * rate
     return Excitation(
         first=first,
         time=time,
@@ -90,6 +95,7 @@ def tabulate(
         elevation=elevation,
         irregular_load=load,
         irregular_static=static,
+        elevation_rate=rate,
     )
 
 

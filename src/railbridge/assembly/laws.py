@@ -1,0 +1,166 @@
+"""Force laws of the coupled system's nonlinear elements, one scalar function each.
+
+The same compiled functions serve the compiled time loop
+(:mod:`railbridge.solve.coupled_kernel`), the reference loop
+(:mod:`railbridge.solve.coupled_loop`) and the quantities derived from the histories
+afterwards (:mod:`railbridge.results.crossing`), so each law is written once.
+
+**Wheel–rail contact.** ``δ`` is the compression from static equilibrium (``δ = z_w - N u
+- r``, :mod:`railbridge.assembly.coupled`), ``P`` the wheel's static load; each law returns
+the contact force ``F`` (on the rail, downward positive) and its derivatives by ``δ`` and
+``δ̇``. The element's force on the system is ``F - P`` (the static part is in the loads).
+
+* :data:`LINEAR`: ``F = P + k δ + c δ̇``, which may pull (today's bilateral spring);
+* :data:`LINEAR_UNILATERAL`: the same while the spring is compressed (``P + k δ > 0``) and
+  the force is not negative, else 0: the wheel flies;
+* :data:`HERTZ`: ``F = ((δ₀ + δ)/G)^{3/2} + c δ̇`` while ``δ₀ + δ > 0`` and the force is not
+  negative, else 0, with ``δ₀ = G P^{2/3}`` the static compression (Hertz's law for new
+  conical treads, ``G = 4.57·10⁻⁸ R^{-0.149}`` m N^{-2/3}: Jenkins et al. 1974; Zhai,
+  *Vehicle–Track Coupled Dynamics*, 2020, Sec. 2.4).
+
+**Friction wedges** (:class:`~railbridge.model.rolling_stock.FrictionWedges`): a Jenkins
+element, a stick spring ``k_s`` in series with a Coulomb slider whose limits follow the
+control springs: ``F_w = max(0, F_w0 + k_w s)``, the slider holds ``-e F_w ≤ F ≤ c F_w``
+(``c``, ``e`` the compression and extension ratios). Given the stroke ``s`` and the slip
+``s_p`` at the step before, the force is the elastic trial ``k_s (s - s_p)`` returned onto
+the limits (the backward-Euler return map of rate-independent plasticity: Simo and Hughes,
+*Computational Inelasticity*, 1998, Sec. 1.2), exact for any stroke increment.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+
+#: Contact law codes (the order of :data:`railbridge.model.crossing.CONTACT_LAWS`).
+LINEAR, LINEAR_UNILATERAL, HERTZ = 0, 1, 2
+
+
+@njit(cache=True)
+def contact(
+    law: int,
+    stiffness: float,
+    damping: float,
+    coefficient: float,
+    static_load: float,
+    compression: float,
+    rate: float,
+) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """``(F, ∂F/∂δ, ∂F/∂δ̇)`` of one wheel (module docstring); ``coefficient`` is Hertz's
+    ``G`` (unused by the linear laws)."""
+    if law == LINEAR:
+        return static_load + stiffness * compression + damping * rate, stiffness, damping
+    if law == LINEAR_UNILATERAL:
+        elastic = static_load + stiffness * compression
+        if elastic <= 0.0:
+            return 0.0, 0.0, 0.0
+        force = elastic + damping * rate
+        if force <= 0.0:
+            return 0.0, 0.0, 0.0
+        return force, stiffness, damping
+    squeeze = coefficient * static_load ** (2.0 / 3.0) + compression
+    if squeeze <= 0.0:
+        return 0.0, 0.0, 0.0
+    root = math.sqrt(squeeze / coefficient)
+    elastic = squeeze / coefficient * root
+    force = elastic + damping * rate
+    if force <= 0.0:
+        return 0.0, 0.0, 0.0
+    return force, 1.5 * root / coefficient, damping
+
+
+@njit(cache=True)
+def wedge(
+    stroke: float,
+    slip: float,
+    control_force: float,
+    control_stiffness: float,
+    compression_ratio: float,
+    extension_ratio: float,
+    stick_stiffness: float,
+) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """``(F, ∂F/∂s, s_p')``: the wedges' friction force (resisting compression positive),
+    its tangent (the falling slope of the extension limit is left out: it is small, and a
+    Newton iteration converges without it) and the new slip (module docstring)."""
+    spring = control_force + control_stiffness * stroke
+    if spring < 0.0:
+        spring = 0.0
+    upper = compression_ratio * spring
+    lower = -extension_ratio * spring
+    trial = stick_stiffness * (stroke - slip)
+    if trial > upper:
+        slope = compression_ratio * control_stiffness if spring > 0.0 else 0.0
+        return upper, slope, stroke - upper / stick_stiffness
+    if trial < lower:
+        return lower, 0.0, stroke - lower / stick_stiffness
+    return trial, stick_stiffness, slip
+
+
+class ElementLaws(NamedTuple):
+    """The laws of a system's force elements: its coupled wheels (contact, ``law`` and one
+    entry each in ``stiffness`` ... ``static_load``), then its wedges (one entry each in
+    ``control_force`` ... ``stick_stiffness``)."""
+
+    law: int
+    stiffness: Array
+    damping: Array
+    hertz: Array
+    static_load: Array
+    control_force: Array
+    control_stiffness: Array
+    compression_ratio: Array
+    extension_ratio: Array
+    stick_stiffness: Array
+
+
+@njit(cache=True)
+def evaluate(
+    laws: ElementLaws,
+    stroke: Array,
+    rate: Array,
+    rate_factor: float,
+    slip: Array,
+    force: Array,
+    tangent: Array,
+    new_slip: Array,
+) -> None:  # pragma: no cover - compiled
+    """Every element's force on the system and its tangent, in place.
+
+    ``stroke`` and ``rate``: each element's compression and its rate (wheels first, then
+    wedges; the wedges' rates are unused); ``slip`` the wedges' slips at the step before.
+    ``force``: ``F - P`` for a wheel, the friction force for a wedge; ``tangent``:
+    ``∂/∂δ + rate_factor ∂/∂δ̇`` (``rate_factor = γ/(βΔt)`` within a step, 0 for a static
+    state); ``new_slip``: the wedges' slips after it.
+    """
+    wheels = laws.static_load.size
+    for i in range(wheels):
+        value, slope, viscous = contact(
+            laws.law,
+            laws.stiffness[i],
+            laws.damping[i],
+            laws.hertz[i],
+            laws.static_load[i],
+            stroke[i],
+            rate[i],
+        )
+        force[i] = value - laws.static_load[i]
+        tangent[i] = slope + rate_factor * viscous
+    for e in range(laws.control_force.size):
+        value, slope, after = wedge(
+            stroke[wheels + e],
+            slip[e],
+            laws.control_force[e],
+            laws.control_stiffness[e],
+            laws.compression_ratio[e],
+            laws.extension_ratio[e],
+            laws.stick_stiffness[e],
+        )
+        force[wheels + e] = value
+        tangent[wheels + e] = slope
+        new_slip[e] = after
