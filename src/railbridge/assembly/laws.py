@@ -164,3 +164,46 @@ def evaluate(
         force[wheels + e] = value
         tangent[wheels + e] = slope
         new_slip[e] = after
+
+
+@njit(cache=True)
+def contact_history(
+    laws: ElementLaws, compression: Array, rate: Array
+) -> Array:  # pragma: no cover
+    """``(steps, wheels)`` contact forces ``F`` of the coupled wheels from their compression
+    and its rate histories (for the quantities derived after a run)."""
+    out = np.empty_like(compression)
+    for t in range(compression.shape[0]):
+        for i in range(compression.shape[1]):
+            out[t, i] = contact(
+                laws.law,
+                laws.stiffness[i],
+                laws.damping[i],
+                laws.hertz[i],
+                laws.static_load[i],
+                compression[t, i],
+                rate[t, i],
+            )[0]
+    return out
+
+
+@njit(cache=True)
+def wedge_history(laws: ElementLaws, stroke: Array) -> Array:  # pragma: no cover - compiled
+    """``(steps, wedges)`` friction forces along the stroke histories, the slip starting at
+    the first stroke (no friction at the start, as in the solvers) and returned step by step
+    exactly as in them."""
+    out = np.zeros_like(stroke)
+    for e in range(stroke.shape[1]):
+        slip = stroke[0, e]
+        for t in range(1, stroke.shape[0]):
+            force, _, slip = wedge(
+                stroke[t, e],
+                slip,
+                laws.control_force[e],
+                laws.control_stiffness[e],
+                laws.compression_ratio[e],
+                laws.extension_ratio[e],
+                laws.stick_stiffness[e],
+            )
+            out[t, e] = force
+    return out

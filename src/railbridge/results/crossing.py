@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from railbridge.assembly import beam
 from railbridge.assembly.coupled import CoupledSystem
+from railbridge.assembly.laws import LINEAR, contact_history, wedge_history
 from railbridge.assembly.structure import QUANTITIES, StructureSystem, locate
 from railbridge.errors import InputError
 from railbridge.model.crossing import Section
@@ -49,13 +50,30 @@ def lowpass(history: Array, time_step: float, cutoff: float = DEFAULT_CUTOFF) ->
 
 @dataclass(frozen=True)
 class Separation:
-    """An interval in which one wheel's contact force was negative."""
+    """An interval in which one wheel was off the rail: its contact force was negative (a
+    linear contact, which holds the wheel on: the separation is reported, not simulated)
+    or zero (a contact that separates: the wheel flew).
+
+    ``least_force`` is the least force in the interval (0 for a flight); ``landing_force``
+    the largest force within :data:`LANDING_WINDOW` after it (0 when the run ended first).
+    """
 
     wheel: int
     start: float
     end: float
     position: float
     least_force: float
+    landing_force: float = 0.0
+
+    @property
+    def duration(self) -> float:
+        """``end - start`` (s)."""
+        return self.end - self.start
+
+
+#: How long after a wheel lands its impact force is looked for (s): a few periods of the
+#: wheel on its contact (about 200 Hz for a freight wheelset on Hertz contact).
+LANDING_WINDOW = 0.02
 
 
 @dataclass(frozen=True)
@@ -98,6 +116,8 @@ class Crossing:
         wheels = system.wheels
         steps = self.time.size
         force = np.empty((steps, wheels.count))
+        if wheels.law != LINEAR:
+            return self._nonlinear_contact_force()
         has = wheels.dof >= 0
         z = self.histories.displacement
         zdot = self.histories.velocity
@@ -116,6 +136,79 @@ class Crossing:
                 - table.irregular_load
             )
         return force
+
+    def _nonlinear_contact_force(self) -> Array:
+        """:meth:`contact_force` under a contact law that separates: the law
+        (:func:`railbridge.assembly.laws.contact`) at each wheel's compression and rate."""
+        system = self.system
+        wheels = system.wheels
+        steps = self.time.size
+        on = wheels.dof >= 0
+        laws = system.element_laws()
+        force = np.broadcast_to(wheels.static_load, (steps, wheels.count)).copy()
+        z = self.histories.displacement
+        zdot = self.histories.velocity
+        dof = wheels.dof[on]
+        for first in range(0, steps, CHUNK):
+            count = min(CHUNK, steps - first)
+            rows = slice(first, first + count)
+            table = tabulate(system, self.speed, self.time_step, first, count)
+            rail = _contact_values(z[rows], table.index, table.weight)[:, on]
+            rate = _contact_values(zdot[rows], table.index, table.weight)[:, on]
+            compression = z[rows][:, dof] - rail - table.elevation[:, on]
+            compression_rate = zdot[rows][:, dof] - rate - table.elevation_rate[:, on]
+            force[rows, on] = contact_history(
+                laws,
+                np.ascontiguousarray(compression),
+                np.ascontiguousarray(compression_rate),
+            )
+        return force
+
+    def wedge_strokes(self) -> Array:
+        """``(steps + 1, wedges)``: each friction wedge's stroke, compression positive (m),
+        from static equilibrium (:attr:`~railbridge.assembly.coupled.CoupledSystem.wedges`
+        names them)."""
+        wedges = self.system.wedges
+        z = self.histories.displacement
+        return np.asarray(np.einsum("tep,ep->te", z[:, wedges.dofs], wedges.lever), dtype=float)
+
+    def wedge_forces(self) -> Array:
+        """``(steps + 1, wedges)``: each wedge's friction force on the bolster (N, resisting
+        compression positive), replayed along its stroke exactly as the solver stepped it
+        (:func:`railbridge.assembly.laws.wedge_history`)."""
+        if self.system.wedges.count == 0:
+            return np.zeros((self.time.size, 0))
+        return np.asarray(
+            wedge_history(self.system.element_laws(), np.ascontiguousarray(self.wedge_strokes())),
+            dtype=float,
+        )
+
+    def spring_strokes(self) -> Array:
+        """``(steps + 1, springs)``: each suspension spring's compression from static
+        equilibrium (m; :attr:`~railbridge.assembly.coupled.CoupledSystem.springs` names
+        them)."""
+        return self._springs(self.histories.displacement)
+
+    def spring_forces(self) -> Array:
+        """``(steps + 1, springs)``: each suspension spring and damper's force, its static
+        force included (N, compression positive): ``F = F₀ + k s + c ṡ``."""
+        springs = self.system.springs
+        stiffness = np.array([row.stiffness for row in springs], dtype=float)
+        damping = np.array([row.damping for row in springs], dtype=float)
+        static = np.array([row.static for row in springs], dtype=float)
+        return np.asarray(
+            static
+            + stiffness * self._springs(self.histories.displacement)
+            + damping * self._springs(self.histories.velocity),
+            dtype=float,
+        )
+
+    def _springs(self, values: Array) -> Array:
+        springs = self.system.springs
+        out = np.zeros((values.shape[0], len(springs)))
+        for k, row in enumerate(springs):
+            out[:, k] = values[:, list(row.dofs)] @ np.asarray(row.lever, dtype=float)
+        return out
 
     def irregularity_seen(self) -> Array:
         """``(steps + 1, wheels)``: the irregularity ``r_i`` each wheel rolled over (m,
@@ -210,12 +303,15 @@ class Crossing:
         return np.asarray(spec.stiffness * u[:, dof] + spec.damping * v[:, dof], dtype=float)
 
     def separations(self, force: Array | None = None) -> list[Separation]:
-        """Every interval in which a wheel's contact force is negative: the contact spring
-        pulls, so the wheel would really have left the rail (the linear contact does not
-        let it; :mod:`railbridge.assembly.coupled`). ``force`` reuses a computed
-        :meth:`contact_force`."""
+        """Every interval in which a wheel was off the rail (:class:`Separation`): under the
+        linear contact, a negative force (the spring pulls, so the wheel would really have
+        left the rail; the law does not let it); under a law that separates, a zero force
+        (the wheel flew). ``force`` reuses a computed :meth:`contact_force`."""
         values = self.contact_force() if force is None else force
-        negative = values < 0.0
+        flies = self.system.wheels.law != LINEAR
+        coupled = self.system.wheels.dof >= 0
+        negative = (values <= 0.0) & coupled if flies else values < 0.0
+        window = max(1, round(LANDING_WINDOW / self.time_step))
         found = []
         positions = self.system.wheels.positions(self.time, self.speed)
         for wheel in np.flatnonzero(np.any(negative, axis=0)):
@@ -230,6 +326,7 @@ class Crossing:
                         end=float(self.time[stop - 1]),
                         position=float(positions[start, wheel]),
                         least_force=float(values[start:stop, wheel].min()),
+                        landing_force=float(values[stop : stop + window, wheel].max(initial=0.0)),
                     )
                 )
         return found
