@@ -34,6 +34,22 @@ def history_columns(crossing: Crossing, cutoff: float) -> dict[str, Any]:
         key = f"wheel{k + 1}/rail{int(rail)}/contact_force"
         columns[f"{key}_n"] = force[:, k]
         columns[f"{key}_{cutoff:g}hz_n"] = filtered[:, k]
+    system = crossing.system
+    history = crossing.histories.acceleration
+    for k, label in enumerate(system.dofs.labels):
+        if label.startswith("vehicle") and label.endswith("bounce"):
+            columns[f"{label}/acceleration_m_s2"] = history[:, k]
+            columns[f"{label}/acceleration_{cutoff:g}hz_m_s2"] = lowpass(
+                history[:, k], crossing.time_step, cutoff
+            )
+    strokes, forces = crossing.spring_strokes(), crossing.spring_forces()
+    for k, row in enumerate(system.springs):
+        columns[f"{row.label}/stroke_m"] = strokes[:, k]
+        columns[f"{row.label}/force_n"] = forces[:, k]
+    strokes, forces = crossing.wedge_strokes(), crossing.wedge_forces()
+    for k, label in enumerate(system.wedges.labels):
+        columns[f"{label}/stroke_m"] = strokes[:, k]
+        columns[f"{label}/friction_force_n"] = forces[:, k]
     return columns
 
 
@@ -85,6 +101,28 @@ def section_lines(summary: CrossingSummary) -> list[str]:
     return lines
 
 
+def vehicle_lines(summary: CrossingSummary) -> list[str]:
+    """The printed table of the vehicles: accelerations, contact forces, separations."""
+    flights = "flights" if summary.contact != "linear" else "negative"
+    lines = [
+        f"  vehicles (contact: {summary.contact}): largest body and truck acceleration "
+        f"({summary.cutoff_hz:g} Hz), contact force raw and filtered, least wheel load / "
+        f"static, separations ({flights}: count, total ms, largest landing force)",
+        f"  {'vehicle':<28s} {'body (g)':>8s} {'truck (g)':>9s} {'F raw (kN)':>10s} "
+        f"{'F filt. (kN)':>12s} {'least':>6s} {'sep.':>4s} {'ms':>7s} {'landing (kN)':>12s}",
+    ]
+    for row in summary.vehicles:
+        name = f"{row.vehicle} {row.name}"[:28]
+        lines.append(
+            f"  {name:<28s} {row.body_acceleration_m_s2 / STANDARD_GRAVITY:8.3f} "
+            f"{row.truck_acceleration_m_s2 / STANDARD_GRAVITY:9.3f} "
+            f"{row.contact_force_n / 1e3:10.1f} {row.contact_force_filtered_n / 1e3:12.1f} "
+            f"{row.least_load_ratio:6.2f} {row.separations:4d} {row.flight_s * 1e3:7.1f} "
+            f"{row.landing_force_n / 1e3:12.1f}"
+        )
+    return lines
+
+
 def run_crossing(
     document: Mapping[str, Any],
     as_json: bool,
@@ -103,10 +141,11 @@ def run_crossing(
     crossing = simulate_crossing(scenario, progress)
     columns = history_columns(crossing, DEFAULT_CUTOFF) if histories is not None else None
     summary = summarise(crossing, DEFAULT_CUTOFF, columns=columns)
-    if summary.separations:
+    if summary.separations and summary.contact == "linear":
         print(
             f"railbridge: warning: {summary.separations} interval(s) of negative contact force: "
-            "a wheel would leave the rail there (the linear contact keeps it on)",
+            "a wheel would leave the rail there (the linear contact keeps it on; "
+            "contact = 'hertz' or 'linear-unilateral' lets it fly)",
             file=sys.stderr,
         )
     structure = scenario.structure
@@ -123,6 +162,8 @@ def run_crossing(
         "steps": scenario.step_count,
         "dofs": crossing.system.size,
         "irregularity": scenario.irregularity.description,
+        "contact": scenario.contact,
+        "contact_damping_n_s_m": scenario.contact_damping,
         "sections": [
             {"name": s.name, "position_m": s.position, "chords": s.chords, "rails": s.rails}
             for s in scenario.report_sections
@@ -168,6 +209,8 @@ def run_crossing(
         f"and DLF; peak raw contact force {summary.peak_contact_force_n / 1e3:.1f} kN)"
     )
     for line in section_lines(summary):
+        print(line)
+    for line in vehicle_lines(summary):
         print(line)
     if histories is not None:
         print(f"histories written to {histories} ({crossing.time.size} rows)")

@@ -27,8 +27,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railbridge.assembly.structure import influence_line
-from railbridge.model.crossing import Section
-from railbridge.results.crossing import DEFAULT_CUTOFF, FILTER, Crossing, lowpass
+from railbridge.model.crossing import CONTACT_LAWS, Section
+from railbridge.results.crossing import DEFAULT_CUTOFF, FILTER, Crossing, Separation, lowpass
 
 Array = NDArray[np.float64]
 
@@ -81,6 +81,37 @@ class SectionPeaks:
 
 
 @dataclass(frozen=True)
+class VehiclePeaks:
+    """The extremes of one vehicle in a crossing (SI units)."""
+
+    vehicle: int
+    """1 for the leading vehicle."""
+    name: str
+    body_acceleration_m_s2: float
+    """The largest absolute low-pass filtered vertical acceleration of the body's centre
+    (0 for a vehicle without a body degree of freedom)."""
+    truck_acceleration_m_s2: float
+    """The same for its truck frames or side frames (0 without trucks)."""
+    contact_force_n: float
+    """The largest raw contact force of its wheels."""
+    contact_force_filtered_n: float
+    """The largest low-pass filtered contact force of its wheels."""
+    least_load_ratio: float
+    """The least ratio of a wheel's raw contact force to its static load (0: a wheel flew;
+    negative: the linear contact pulled)."""
+    separations: int
+    """Intervals in which a wheel of the vehicle was off the rail."""
+    flight_s: float
+    """Their total duration (s)."""
+    landing_force_n: float
+    """The largest contact force just after a landing (0 without separations)."""
+    spring_stroke_m: tuple[float, float]
+    """The least and largest stroke (compression) of any of its suspension springs."""
+    wedge_force_n: tuple[float, float]
+    """The least and largest friction force of its wedges (0, 0 without wedges)."""
+
+
+@dataclass(frozen=True)
 class CrossingSummary:
     """Every span's :class:`SpanFactors`, every named section's :class:`SectionPeaks` and
     the crossing's extremes."""
@@ -95,6 +126,9 @@ class CrossingSummary:
     sections: tuple[SectionPeaks, ...] = ()
     filter: str = FILTER
     """The low-pass filter of the filtered accelerations and wheel loads (at ``cutoff_hz``)."""
+    contact: str = "linear"
+    """The contact law (:data:`~railbridge.model.crossing.CONTACT_LAWS`)."""
+    vehicles: tuple[VehiclePeaks, ...] = ()
 
     def to_dict(self) -> dict[str, object]:
         """A JSON-ready dictionary (SI units, the unit in every key)."""
@@ -225,13 +259,79 @@ def summarise(
         )
         for k in range(len(structure.supports))
     )
+    separations = crossing.separations(force)
     return CrossingSummary(
         spans=tuple(spans),
         support_reaction_max_n=reactions,
         cutoff_hz=cutoff,
         peak_contact_force_n=float(np.max(np.where(on, force, -np.inf))),
-        separations=len(crossing.separations(force)),
+        separations=len(separations),
         sections=section_peaks(
             crossing, crossing.sections if sections is None else sections, cutoff, columns
         ),
+        contact=CONTACT_LAWS[wheels.law],
+        vehicles=vehicle_peaks(crossing, force, filtered, separations, cutoff),
     )
+
+
+def vehicle_peaks(
+    crossing: Crossing,
+    force: Array,
+    filtered: Array,
+    separations: list[Separation],
+    cutoff: float = DEFAULT_CUTOFF,
+) -> tuple[VehiclePeaks, ...]:
+    """Every vehicle's :class:`VehiclePeaks` from the crossing's contact forces (raw and
+    filtered) and separations."""
+    system = crossing.system
+    wheels = system.wheels
+    labels = system.dofs.labels
+    acceleration = crossing.histories.acceleration
+    strokes = crossing.spring_strokes()
+    wedges = crossing.wedge_forces()
+    found = []
+    for index, block in enumerate(system.vehicles):
+        prefix = f"vehicle{index + 1}/"
+        mine = wheels.vehicle == index
+
+        def largest(names: list[int]) -> float:
+            if not names:
+                return 0.0
+            history = lowpass(acceleration[:, names], crossing.time_step, cutoff)
+            return float(np.max(np.abs(history)))
+
+        body = [
+            k
+            for k, label in enumerate(labels)
+            if label in (f"{prefix}body/bounce", f"{prefix}bounce")
+        ]
+        trucks = [
+            k for k, label in enumerate(labels)
+            if label.startswith(f"{prefix}truck") and label.endswith("/bounce")
+        ]  # fmt: skip
+        springs = [k for k, row in enumerate(system.springs) if row.label.startswith(prefix)]
+        friction = [k for k, label in enumerate(system.wedges.labels) if label.startswith(prefix)]
+        flights = [s for s in separations if wheels.vehicle[s.wheel] == index]
+        found.append(
+            VehiclePeaks(
+                vehicle=index + 1,
+                name=block.name,
+                body_acceleration_m_s2=largest(body),
+                truck_acceleration_m_s2=largest(trucks),
+                contact_force_n=float(np.max(force[:, mine])),
+                contact_force_filtered_n=float(np.max(filtered[:, mine])),
+                least_load_ratio=float(np.min(force[:, mine] / wheels.static_load[mine])),
+                separations=len(flights),
+                flight_s=float(sum(s.duration for s in flights)),
+                landing_force_n=max((s.landing_force for s in flights), default=0.0),
+                spring_stroke_m=(
+                    (float(np.min(strokes[:, springs])), float(np.max(strokes[:, springs])))
+                    if springs else (0.0, 0.0)
+                ),
+                wedge_force_n=(
+                    (float(np.min(wedges[:, friction])), float(np.max(wedges[:, friction])))
+                    if friction else (0.0, 0.0)
+                ),
+            )
+        )  # fmt: skip
+    return tuple(found)
