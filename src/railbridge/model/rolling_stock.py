@@ -24,10 +24,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from railbridge.errors import InputError
 from railbridge.model._checks import finite, non_negative, positive
+
+if TYPE_CHECKING:
+    from railbridge.model.vehicle import Vehicle
 
 #: Half the width of AAR Plate C (10 ft 8 in, 3.25 m), the widest car the North American
 #: clearance diagrams allow: no suspension sits further from the track centre (m).
@@ -487,3 +490,48 @@ class MovingOscillator:
     def wheelbase(self) -> float:
         """Zero: one axle."""
         return 0.0
+
+
+def rigid_car_of(car: CarOnTrucks) -> Vehicle:
+    """The thesis's rigid car (Section 4.2, Eq. 4.1) nearest to ``car``: the same axles,
+    weights and inertias, with each wheel's springs in series.
+
+    Per wheel of a :class:`ThreePieceTruck`, the side's spring nest shared by the side
+    frame's wheels in series with the adapter, and the side frame (which rides on the stiff
+    adapters) added to the wheel's unsprung mass; of a :class:`Bogie`, the side's secondary
+    suspension shared by its wheels in series with the primary, and the frame added to the
+    body (the thesis's cars neglect it). Dampers in series are not a damper of one wheel:
+    the rigid car gets the primary's (bogie) or none (three-piece; the wedges are friction).
+    It lets a study ask what a truck changes against the thesis's vehicle model.
+    """
+    from railbridge.model.vehicle import Vehicle
+
+    wheels = car.wheel_count
+    body = car.body_mass
+    unsprung = 0.0
+    stiffness = 0.0
+    damping = 0.0
+    for truck in car.trucks:
+        per_side = len(truck.axle_offsets)
+        if isinstance(truck, ThreePieceTruck):
+            body += truck.bolster_mass
+            unsprung += 2.0 * truck.side_frame_mass + per_side * truck.wheelset_mass
+            spring = 1.0 / (per_side / truck.spring_nest.stiffness + 1.0 / truck.adapter.stiffness)
+        else:
+            body += truck.frame_mass
+            unsprung += per_side * truck.wheelset_mass
+            spring = 1.0 / (per_side / truck.secondary.stiffness + 1.0 / truck.primary.stiffness)
+            damping += 2.0 * per_side * truck.primary.damping / wheels
+        stiffness += 2.0 * per_side * spring / wheels
+    return Vehicle(
+        name=f"{car.name} (rigid car)",
+        body_mass=body,
+        pitch_inertia=car.body_pitch_inertia,
+        roll_inertia=car.body_roll_inertia,
+        axle_offsets=car.axle_offsets,
+        contact_half_gauge=car.contact_half_gauge,
+        wheel_stiffness=stiffness,
+        sprung_mass_per_wheel=body / wheels,
+        unsprung_mass_per_wheel=unsprung / wheels,
+        wheel_damping=damping,
+    )

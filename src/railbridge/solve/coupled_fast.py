@@ -264,7 +264,7 @@ def integrate_fast(
         if progress is not None:
             progress(done / steps)
     time = np.asarray(np.arange(steps + 1) * dt, dtype=np.float64)
-    return Histories(time, z, zdot, zddot)
+    return Histories(time, z, zdot, zddot, iterations)
 
 
 def _elements(

@@ -31,12 +31,14 @@ CHUNK = 512
 
 @dataclass(frozen=True)
 class Histories:
-    """The state at every step: ``(steps + 1, dofs)`` each, and the times."""
+    """The state at every step: ``(steps + 1, dofs)`` each, and the times; ``iterations``:
+    the Newton iterations a nonlinear system took over all steps (0 for a linear one)."""
 
     time: Array
     displacement: Array
     velocity: Array
     acceleration: Array
+    iterations: int = 0
 
 
 @dataclass(frozen=True)

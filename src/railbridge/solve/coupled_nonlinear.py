@@ -234,6 +234,7 @@ def integrate_nonlinear(
     z[0], zdot[0], zddot[0] = u, v, a
     limit = 0.1 * system.structure.structure.length
     report_every = max(1, steps // 50)
+    iterations = 0
     for step in range(1, steps + 1):
         row = step - table.first
         if row >= table.time.size:
@@ -248,6 +249,7 @@ def integrate_nonlinear(
         g_history = g.T @ history
         x = u.copy()
         for _ in range(MAX_ITERATIONS):
+            iterations += 1
             y = g.T @ x
             state = element_forces(system, y - r, c1 * y - g_history - rate, c1, slip)
             residual = a0 @ x + (1.0 - af) * (g @ state.force) - rhs
@@ -272,4 +274,4 @@ def integrate_nonlinear(
         if progress is not None and step % report_every == 0:
             progress(step / steps)
     time = np.asarray(np.arange(steps + 1) * dt, dtype=np.float64)
-    return Histories(time, z, zdot, zddot)
+    return Histories(time, z, zdot, zddot, iterations)
