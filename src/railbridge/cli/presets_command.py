@@ -12,6 +12,7 @@ from railbridge.io.builders import SPAN_FIELDS, VEHICLE_FIELDS, VEHICLE_OPTIONAL
 from railbridge.io.units import DIMENSIONS, KIP, to_si
 from railbridge.model.scenario import THESIS_GRAVITY
 from railbridge.presets import Preset, list_presets, load_span, load_train
+from railbridge.presets.vehicles import VehiclePreset, load_vehicle, vehicle_presets
 
 #: Dimensions of the fields of a preset table that are not in the builders' field tables.
 _OTHER_FIELDS = {"gap": "length", "rail_offsets": "length"}
@@ -23,9 +24,10 @@ def register(commands: Any) -> None:
     """Add the sub-command."""
     parser = commands.add_parser(
         "presets",
-        help="list the preset trains and bridge spans, or show one",
-        description="List the preset trains and bridge spans; 'presets show NAME' prints "
-        "every value of one preset with its units, in SI, and its source.",
+        help="list the preset trains, vehicles and bridge spans, or show one",
+        description="List the preset trains, vehicles (for consists) and bridge spans; "
+        "'presets show NAME' prints every value of one preset with its units, in SI, and its "
+        "source.",
     )
     parser.add_argument("--json", action="store_true", help="print JSON")
     actions = parser.add_subparsers(dest="presets_action", metavar="ACTION")
@@ -131,7 +133,66 @@ def _find(name: str, presets: list[Preset]) -> Preset:
     raise InputError("presets show NAME", name, f"one of {', '.join(p.name for p in presets)}")
 
 
+def _vehicle_facts(preset: VehiclePreset) -> dict[str, Any]:
+    """Axles, weight (the sum of the static wheel loads on rigid track, with the g the
+    preset's masses were derived with) and coupling lengths of a vehicle preset (SI)."""
+    from railbridge.io.rolling_stock_file import vehicle_weight
+
+    vehicle = load_vehicle(preset.name)
+    gravity = to_si("gravity", preset.gravity, "acceleration") if preset.gravity else None
+    return {
+        "axles": vehicle.axle_count,
+        "weight_n": vehicle_weight(vehicle, *(() if gravity is None else (gravity,))),
+        "coupling_m": [preset.front_coupling, preset.rear_coupling],
+    }
+
+
+def _vehicle_text(facts: Mapping[str, Any]) -> str:
+    weight = facts["weight_n"]
+    return (
+        f"{facts['axles']} axles, {weight / 1000:.1f} kN ({weight / KIP:.1f} kips), "
+        f"coupled gap {sum(facts['coupling_m']):.3f} m"
+    )
+
+
+def _show_vehicle(preset: VehiclePreset, as_json: bool) -> int:
+    """``presets show NAME`` of a vehicle preset: every value as written, with its source."""
+    facts = _vehicle_facts(preset)
+    flat = _flatten(preset.table)
+    if as_json:
+        document = {
+            "name": preset.name,
+            "kind": "vehicle",
+            "description": preset.description,
+            "source": preset.source,
+            "summary": facts,
+            "values": flat,
+            "sources": preset.sources,
+        }
+        print(json.dumps(document, indent=2))
+        return 0
+    lines = [
+        f"{preset.name} (vehicle preset)",
+        f"  description  {preset.description}",
+        f"  source       {preset.source}",
+        f"  summary      {_vehicle_text(facts)}",
+    ]
+    for key, value in flat.items():
+        shown = json.dumps(value) if isinstance(value, list | dict) else str(value)
+        lines.append(f"  {key:44s} {shown}")
+        if key in preset.sources:
+            lines.append(f"  {'':44s}   ({preset.sources[key]})")
+    for key, text in preset.sources.items():
+        if key not in flat:
+            lines.append(f"  {key:44s} ({text})")
+    print("\n".join(lines))
+    return 0
+
+
 def _show(name: str, as_json: bool) -> int:
+    vehicles = {preset.name: preset for preset in vehicle_presets()}
+    if name in vehicles:
+        return _show_vehicle(vehicles[name], as_json)
     presets = list_presets()
     preset = _find(name, presets)
     base = _base_of(preset, presets)
@@ -213,6 +274,16 @@ def handle(arguments: argparse.Namespace) -> int:
         ]
         listed += [
             {
+                "name": v.name,
+                "kind": "vehicle",
+                "description": v.description,
+                "source": v.source,
+                "summary": _vehicle_facts(v),
+            }
+            for v in vehicle_presets()
+        ]
+        listed += [
+            {
                 "name": name,
                 "kind": "structure",
                 "description": description,
@@ -228,6 +299,14 @@ def handle(arguments: argparse.Namespace) -> int:
             if preset.kind == kind:
                 print(f"  {preset.name:42s} {preset.description}")
                 print(f"  {'':42s} [{_facts_text(preset, facts[preset.name])}]")
+    print(
+        "Vehicles (for a consist in a scenario with a [structure]: [train] consist = "
+        '"loco-6axle + 10 x freight-286k-loaded", or --train):'
+    )
+    for vehicle in vehicle_presets():
+        print(f"  {vehicle.name:42s} {vehicle.description}")
+        print(f"  {'':42s} [{_vehicle_text(_vehicle_facts(vehicle))}]")
+        print(f"  {'':42s} source: {vehicle.source}")
     print("Multi-span structures (railbridge run with a [structure], railbridge modes):")
     for name, description in structures.items():
         print(f"  {name:42s} {description}")

@@ -36,7 +36,11 @@ def register(commands: Any) -> None:
     )
     parser.add_argument("scenario", nargs="?", help="scenario file (TOML)")
     parser.add_argument("--bridge", help="bridge span preset name")
-    parser.add_argument("--train", help="train preset name")
+    parser.add_argument(
+        "--train",
+        help="train preset name; with a [structure] scenario also a consist of vehicle presets, "
+        'e.g. "loco-6axle + 10 x freight-286k-loaded" (railbridge presets)',
+    )
     parser.add_argument("--vehicles", type=int, help="keep the first K vehicles of the train")
     parser.add_argument("--speed", help='train speed with a unit, e.g. "30 mph"')
     parser.add_argument("--damping", type=float, help="span damping ratio, e.g. 0.05")
@@ -213,6 +217,7 @@ def handle(arguments: argparse.Namespace) -> int:
 #: Options of ``railbridge run`` that a ``[structure]`` scenario (a multi-span crossing) takes.
 STRUCTURE_OPTIONS = {
     "scenario",
+    "train",
     "speed",
     "time_step",
     "json",
@@ -236,6 +241,8 @@ def run_structure(arguments: argparse.Namespace) -> int:
             raise InputError(option, value, "no value: it is for the thesis's single span, not "
                              "for a scenario with a [structure]")  # fmt: skip
     document = dict(read_scenario_file(arguments.scenario))
+    if arguments.train is not None:
+        document["train"] = structure_train(arguments.train, document.get("train", {}))
     run = dict(document.get("run", {})) if isinstance(document.get("run", {}), dict) else {}
     if arguments.speed is not None:
         run["speed"] = arguments.speed
@@ -245,4 +252,34 @@ def run_structure(arguments: argparse.Namespace) -> int:
     quiet = arguments.quiet or arguments.json
     progress = None if quiet else Progress("running")
     histories = Path(arguments.histories) if arguments.histories else None
-    return run_crossing(document, arguments.json, progress, histories)
+    try:
+        return run_crossing(document, arguments.json, progress, histories)
+    except InputError as error:
+        if arguments.train is None or error.field not in ("train.consist", "train.preset"):
+            raise
+        from railbridge.presets import list_presets
+
+        trains = ", ".join(p.name for p in list_presets() if p.kind == "train")
+        raise InputError(
+            "--train", error.value, f"a train preset ({trains}), or {error.allowed}"
+        ) from None
+
+
+def structure_train(value: str, table: Any) -> dict[str, Any]:
+    """The ``[train]`` of a ``[structure]`` scenario with ``--train VALUE``: ``preset = VALUE``
+    if it names a train preset, else ``consist = VALUE``; the file's ``vehicles = K`` still
+    applies. A file whose train is its own ``[[train.vehicles]]`` cannot take the option."""
+    from railbridge.presets import list_presets
+
+    train = dict(table) if isinstance(table, dict) else {}
+    if isinstance(train.get("vehicles"), list):
+        raise InputError(
+            "--train",
+            value,
+            "no --train with a scenario file whose [train] gives its own [[train.vehicles]]; "
+            "set train.preset or train.consist in the file instead",
+        )
+    train.pop("preset", None)
+    train.pop("consist", None)
+    is_preset = any(p.kind == "train" and p.name == value for p in list_presets())
+    return {**train, ("preset" if is_preset else "consist"): value}

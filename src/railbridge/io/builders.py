@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from railbridge.errors import InputError
 from railbridge.io.units import to_si
 from railbridge.model.span import Span
-from railbridge.model.train import MAX_VEHICLES, Train
+from railbridge.model.train import MAX_VEHICLES, RollingStock, Train
 from railbridge.model.vehicle import Vehicle
 
 #: Fields of a vehicle table and their dimensions.
@@ -152,21 +152,27 @@ def vehicle_from_table(table: Mapping[str, Any], where: str) -> Vehicle:
         raise _located(error, table, where) from None
 
 
-def train_from_table(table: Mapping[str, Any], where: str = "train") -> Train:
+def train_from_table(
+    table: Mapping[str, Any],
+    where: str = "train",
+    vehicle: Callable[[Mapping[str, Any], str], RollingStock] = vehicle_from_table,
+) -> Train:
     """A :class:`Train` from ``{"name": ..., "vehicles": [vehicle tables]}``.
 
     Each vehicle table may give ``gap`` (from the last axle of the vehicle ahead; required for
     every vehicle but the first) and ``count`` (that many copies in a row, each ``gap`` behind
-    the one before).
+    the one before). ``vehicle`` reads one table (the thesis's rigid car by default; a
+    crossing's vehicles of every kind: :func:`railbridge.io.rolling_stock_file.
+    rolling_stock_from_table`).
     """
     vehicles_table = _require(table, "vehicles", where)
     if not isinstance(vehicles_table, list) or not vehicles_table:
         raise InputError(f"{where}.vehicles", vehicles_table, "a list of one or more vehicles")
-    vehicles: list[Vehicle] = []
+    vehicles: list[RollingStock] = []
     gaps: list[float] = []
     for index, entry in enumerate(vehicles_table):
         here = f"{where}.vehicles[{index}]"
-        vehicle = vehicle_from_table(entry, here)
+        built = vehicle(entry, here)
         count = entry.get("count", 1)
         room = MAX_VEHICLES - len(vehicles)
         if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= room:
@@ -185,7 +191,7 @@ def train_from_table(table: Mapping[str, Any], where: str = "train") -> Train:
                 gaps.append(gap)
             elif count == 1 and gap not in (None, 0.0):
                 raise InputError(f"{here}.gap", entry["gap"], "0 or nothing for the first vehicle")
-            vehicles.append(vehicle)
+            vehicles.append(built)
     try:
         return Train(
             name=str(table.get("name", "train")), vehicles=tuple(vehicles), gaps=tuple(gaps)

@@ -9,8 +9,9 @@
     stiffness = "2e8 N/m"                    # tables are merged key by key
 
     [train]
-    preset = "uppal1990-test-train-2"
+    preset = "uppal1990-test-train-2"        # or consist = "loco-6axle + 10 x freight-286k-loaded"
     vehicles = 2                             # keep the first K vehicles (optional)
+                                             # or a name and [[train.vehicles]] of any kind
 
     [run]
     speed = "50 mph"
@@ -48,7 +49,9 @@ from dataclasses import replace
 from typing import Any
 
 from railbridge.errors import InputError
+from railbridge.io.builders import train_from_table
 from railbridge.io.irregularity_file import irregularity_of
+from railbridge.io.rolling_stock_file import rolling_stock_from_table
 from railbridge.io.structure_file import structure_from_table
 from railbridge.io.units import to_si
 from railbridge.model.crossing import CrossingScenario, Section
@@ -58,10 +61,11 @@ from railbridge.model.structure import Structure
 from railbridge.model.train import Train
 from railbridge.presets import load_train
 from railbridge.presets.structures import structure_table
+from railbridge.presets.vehicles import consist_train
 
 SECTIONS = {"structure", "train", "run", "sections", "irregularity"}
 SECTION_KEYS = {"name", "at", "span", "support", "chord", "rail"}
-TRAIN_KEYS = {"preset", "vehicles"}
+TRAIN_KEYS = {"preset", "consist", "vehicles", "name"}
 RUN_KEYS = {
     "speed",
     "time_step",
@@ -113,13 +117,37 @@ def structure_of(document: Mapping[str, Any]) -> Structure:
 
 
 def train_of(document: Mapping[str, Any]) -> Train:
-    """The document's train: a train preset, optionally its first vehicles only."""
+    """The document's train, given one of three ways: ``preset`` (a train preset), ``consist``
+    (vehicle presets, ``"loco-6axle + 10 x freight-286k-loaded"``: see
+    :mod:`railbridge.presets.vehicles`), each optionally with ``vehicles = K`` (its first K
+    vehicles only); or a ``name`` and the train's own ``[[train.vehicles]]`` tables, of any
+    kind (:mod:`railbridge.io.rolling_stock_file`), each with ``gap`` and ``count``."""
     table = _table(document, "train")
     _unknown(table, TRAIN_KEYS, "train")
-    name = table.get("preset")
-    if not isinstance(name, str):
-        raise InputError("train.preset", name, "a train preset name (railbridge presets)")
-    train = load_train(name)
+    given = [key for key in ("preset", "consist") if key in table]
+    if isinstance(table.get("vehicles"), list):
+        if given:
+            raise InputError(
+                f"train.{given[0]}",
+                table[given[0]],
+                "nothing beside [[train.vehicles]] (a preset, a consist or the train's own "
+                "vehicles: one of them)",
+            )
+        return train_from_table(table, "train", rolling_stock_from_table)
+    ways = "a train preset name (railbridge presets), or a consist of vehicle presets"
+    if len(given) != 1:
+        field = "train.consist" if len(given) == 2 else "train.preset"
+        value = table.get("consist", "(missing)")
+        raise InputError(field, value, f"{ways}, or [[train.vehicles]]: one of them")
+    if "name" in table:
+        raise InputError("train.name", table["name"], "no name with a preset or a consist")
+    if given == ["preset"]:
+        name = table["preset"]
+        if not isinstance(name, str):
+            raise InputError("train.preset", name, "a train preset name (railbridge presets)")
+        train = load_train(name)
+    else:
+        train = consist_train(table["consist"], "train.consist")
     count = table.get("vehicles")
     if count is None:
         return train
