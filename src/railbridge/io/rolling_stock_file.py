@@ -295,7 +295,8 @@ def check_carries_weight(vehicle: RollingStock, table: Mapping[str, Any], where:
         number = int(match.group(1)) - 1 if count > 1 else 0
         spring = _SPRING_KEY[match.group(2) or match.group(3)]
         path = f"{where}.trucks[{number}].{spring}.travel"
-        raise InputError(path, error.value, error.allowed) from None
+        written = trucks[number][spring].get("travel", error.value)  # the value as written
+        raise InputError(path, written, error.allowed) from None
 
 
 def vehicle_weight(vehicle: RollingStock, gravity: float = STANDARD_GRAVITY) -> float:
