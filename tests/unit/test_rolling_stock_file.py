@@ -5,13 +5,15 @@ what they build, and one line naming the TOML path for every bad input."""
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 from typing import Any
 
 import pytest
 
 from railbridge.errors import InputError
-from railbridge.io.crossing_file import train_of
+from railbridge.io.crossing_file import crossing_from_document, train_of
 from railbridge.io.rolling_stock_file import rolling_stock_from_table
+from railbridge.io.scenario_file import read_scenario_file
 from railbridge.io.units import FOOT, KIP
 from railbridge.model.rolling_stock import (
     Bogie,
@@ -215,3 +217,15 @@ def test_bad_crossing_trains_name_their_path(train: dict[str, Any], field: str) 
     with pytest.raises(InputError) as caught:
         train_of({"train": train})
     assert caught.value.field == field
+
+
+def test_the_freight_train_example_parses() -> None:
+    # Parsed only (the Hertz contact's solver is not part of this test): the consist, the
+    # speed and the [run] choices the example states.
+    path = Path(__file__).resolve().parents[2] / "examples" / "trestle-freight-train.toml"
+    scenario = crossing_from_document(read_scenario_file(path))
+    names = [vehicle.name for vehicle in scenario.train.vehicles]
+    assert names == ["loco-6axle"] + 3 * ["freight-286k-loaded"]
+    assert scenario.speed == pytest.approx(40 * 0.44704, rel=1e-12)  # 40 mph, exact in m/s
+    assert scenario.contact == "hertz" and scenario.initial == "static"
+    assert len(scenario.structure.spans) == 4

@@ -161,9 +161,9 @@ def train_from_table(
 
     Each vehicle table may give ``gap`` (from the last axle of the vehicle ahead; required for
     every vehicle but the first) and ``count`` (that many copies in a row, each ``gap`` behind
-    the one before). ``vehicle`` reads one table (the thesis's rigid car by default; a
-    crossing's vehicles of every kind: :func:`railbridge.io.rolling_stock_file.
-    rolling_stock_from_table`).
+    the one before). ``vehicle`` reads one table: the thesis's rigid car by default; a
+    crossing's vehicles of every kind with
+    :func:`~railbridge.io.rolling_stock_file.rolling_stock_from_table`.
     """
     vehicles_table = _require(table, "vehicles", where)
     if not isinstance(vehicles_table, list) or not vehicles_table:
