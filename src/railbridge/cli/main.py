@@ -38,7 +38,7 @@ COMMANDS: tuple[Command, ...] = (
     Command(
         "presets",
         "railbridge.cli.presets_command",
-        "list the preset trains and bridge spans, or show one",
+        "list the preset trains, vehicles and bridge spans, or show one",
     ),
     Command("run", "railbridge.cli.run_command", "run one train crossing"),
     Command(

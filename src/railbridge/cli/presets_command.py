@@ -9,7 +9,7 @@ from typing import Any
 
 from railbridge.errors import InputError
 from railbridge.io.builders import SPAN_FIELDS, VEHICLE_FIELDS, VEHICLE_OPTIONAL
-from railbridge.io.units import DIMENSIONS, KIP, to_si
+from railbridge.io.units import DIMENSIONS, KIP, STANDARD_GRAVITY, to_si
 from railbridge.model.scenario import THESIS_GRAVITY
 from railbridge.presets import Preset, list_presets, load_span, load_train
 from railbridge.presets.vehicles import VehiclePreset, load_vehicle, vehicle_presets
@@ -139,10 +139,10 @@ def _vehicle_facts(preset: VehiclePreset) -> dict[str, Any]:
     from railbridge.io.rolling_stock_file import vehicle_weight
 
     vehicle = load_vehicle(preset.name)
-    gravity = to_si("gravity", preset.gravity, "acceleration") if preset.gravity else None
+    gravity = to_si("gravity", preset.gravity or f"{STANDARD_GRAVITY} m/s^2", "acceleration")
     return {
         "axles": vehicle.axle_count,
-        "weight_n": vehicle_weight(vehicle, *(() if gravity is None else (gravity,))),
+        "weight_n": vehicle_weight(vehicle, gravity),
         "coupling_m": [preset.front_coupling, preset.rear_coupling],
     }
 

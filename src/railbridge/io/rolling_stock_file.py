@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable, Mapping
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from railbridge.errors import InputError
 from railbridge.io.builders import _check_keys, _located, _path, _require, vehicle_from_table
@@ -40,6 +40,9 @@ from railbridge.model.rolling_stock import (
     Truck,
 )
 from railbridge.model.train import RollingStock, Train
+
+if TYPE_CHECKING:
+    from railbridge.assembly.vehicles import VehicleBlock
 
 #: The kinds of vehicle table.
 KINDS = ("car-on-trucks", "moving-force", "moving-oscillator", "rigid-car")
@@ -280,10 +283,8 @@ def check_carries_weight(vehicle: RollingStock, table: Mapping[str, Any], where:
     """Build ``vehicle``'s block under standard gravity (its static state on rigid track) and
     re-address a refusal (a spring past its travel, a wheel that would lift, a body nothing
     holds up) to the table's path: ``where.trucks[1].spring_nest.travel``."""
-    from railbridge.assembly.vehicles import vehicle_blocks
-
     try:
-        vehicle_blocks(Train(name=where, vehicles=(vehicle,), gaps=()), STANDARD_GRAVITY)
+        static_block(vehicle, STANDARD_GRAVITY)
     except InputError as error:
         field = error.field.removeprefix("train.vehicles[0]").removeprefix(".")
         label = field.removesuffix(".travel")
@@ -299,9 +300,14 @@ def check_carries_weight(vehicle: RollingStock, table: Mapping[str, Any], where:
         raise InputError(path, written, error.allowed) from None
 
 
-def vehicle_weight(vehicle: RollingStock, gravity: float = STANDARD_GRAVITY) -> float:
-    """The sum of ``vehicle``'s static wheel loads on rigid track (N): its weight."""
+def static_block(vehicle: RollingStock, gravity: float) -> VehicleBlock:
+    """``vehicle`` alone as a block (:func:`railbridge.assembly.vehicles.vehicle_blocks`):
+    its static state on rigid track solved, or the assembly's refusal."""
     from railbridge.assembly.vehicles import vehicle_blocks
 
-    blocks = vehicle_blocks(Train(name="weight", vehicles=(vehicle,), gaps=()), gravity)
-    return math.fsum(row.static_load for row in blocks[0].wheels)
+    return vehicle_blocks(Train(name="vehicle", vehicles=(vehicle,), gaps=()), gravity)[0]
+
+
+def vehicle_weight(vehicle: RollingStock, gravity: float = STANDARD_GRAVITY) -> float:
+    """The sum of ``vehicle``'s static wheel loads on rigid track (N): its weight."""
+    return math.fsum(row.static_load for row in static_block(vehicle, gravity).wheels)
