@@ -11,6 +11,7 @@ prints the tables the page quotes. About two minutes on two cores.
 from __future__ import annotations
 
 import sys
+import tomllib
 from dataclasses import replace
 from pathlib import Path
 
@@ -22,12 +23,12 @@ import numpy as np
 
 from railbridge.assembly.laws import wedge
 from railbridge.assembly.vehicles import vehicle_blocks
+from railbridge.io.crossing_file import crossing_from_document
 from railbridge.model.crossing import CrossingScenario
 from railbridge.model.rolling_stock import CarOnTrucks, ThreePieceTruck, rigid_car_of
 from railbridge.model.scenario import STANDARD_GRAVITY, THESIS_GRAVITY
 from railbridge.model.train import Train
 from railbridge.presets import load_span, load_train
-from railbridge.presets.structures import load_structure
 from railbridge.presets.vehicles import consist_train, load_vehicle
 from railbridge.profiles.defects import dipped_joint
 from railbridge.profiles.irregularity import Irregularity
@@ -51,7 +52,8 @@ def wedge_loop(out: Path) -> None:
     print("wedge loop of freight-286k-loaded (one side):")
     print(f"  control force F_w0 = {row.control_force / 1e3:.1f} kN, k_w = "
           f"{row.control_stiffness / 1e3:.0f} kN/m, F_c/F_w = {row.compression_ratio:.3f}, "
-          f"F_e/F_w = {row.extension_ratio:.3f}, k_s = {row.stick_stiffness / 1e6:.1f} MN/m")  # fmt: skip
+          f"F_e/F_w = {row.extension_ratio:.3f}, "
+          f"k_s = {row.stick_stiffness / 1e6:.1f} MN/m")  # fmt: skip
     for amplitude in (0.002, 0.008):
         phase = np.linspace(0.0, 4.0 * np.pi, 4001)
         stroke = amplitude * np.sin(phase)
@@ -79,13 +81,16 @@ def wedge_loop(out: Path) -> None:
 
 def joint(out: Path) -> None:
     """A loaded 286k car behind a six-axle locomotive over a 5 mm, 0.6 m dipped joint at the
-    middle of the four-span open-deck trestle at 40 mph, Hertz contact."""
-    structure = load_structure("uppal1990-open-deck-trestle")
-    middle = 0.5 * structure.length
+    middle of the four-span open-deck trestle with its track over 60 m approaches
+    (``examples/trestle-open-deck-four-span.toml``) at 40 mph, Hertz contact, from a static
+    start on the approach."""
+    example = Path(__file__).resolve().parents[2] / "examples" / "trestle-open-deck-four-span.toml"
+    base = crossing_from_document(tomllib.loads(example.read_text(encoding="utf-8")))
+    middle = 0.5 * base.structure.length
     track = Irregularity(track=dipped_joint(middle, 0.005, 0.6))
-    scenario = CrossingScenario(
-        structure, consist_train("loco-6axle + freight-286k-loaded"), 40 * MPH,
-        time_step=2.5e-4, contact="hertz", irregularity=track,
+    scenario = replace(
+        base, train=consist_train("loco-6axle + freight-286k-loaded"), time_step=2.5e-4,
+        contact="hertz", irregularity=track, sections=(),
     )  # fmt: skip
     crossing = simulate_crossing(scenario)
     force = crossing.contact_force()
@@ -99,12 +104,12 @@ def joint(out: Path) -> None:
     figure, axes = plt.subplots(figsize=(7.0, 4.2))
     positions = wheels.positions(crossing.time, crossing.speed)
     for k in chosen[:2]:
-        near = np.abs(positions[:, k] - middle) < 3.0
+        near = (positions[:, k] - middle > -1.0) & (positions[:, k] - middle < 1.5)
         axes.plot(positions[near, k] - middle, force[near, k] / 1e3,
                   label=f"car, axle {wheels.axle[k] + 1}, rail 1")  # fmt: skip
     filtered = lowpass(force, crossing.time_step)
     k = chosen[0]
-    near = np.abs(positions[:, k] - middle) < 3.0
+    near = (positions[:, k] - middle > -1.0) & (positions[:, k] - middle < 1.5)
     axes.plot(positions[near, k] - middle, filtered[near, k] / 1e3, "--",
               label="axle 1, 60 Hz low-pass")  # fmt: skip
     axes.set_xlabel("wheel position from the joint's centre, m")
@@ -147,7 +152,10 @@ def s2_study(out: Path) -> None:
     structure = replace(thesis_span_as_structure(span, THESIS_GRAVITY), mass_model="consistent")
     trains = s2_trains()
     table: dict[str, list[tuple[float, float, float]]] = {}
-    print("S2, Hertz contact, 0.5 ms steps: speed, DDF, DLF, peak contact force (kN)")
+    print(
+        "S2, Hertz contact, 0.5 ms steps: speed, DDF, DLF, peak contact force of the cars "
+        "behind the locomotive (kN)"
+    )
     for name, train in trains.items():
         rows = []
         for mph in SPEEDS:
@@ -155,7 +163,8 @@ def s2_study(out: Path) -> None:
                                         contact="hertz")  # fmt: skip
             summary = summarise(simulate_crossing(scenario))
             factors = summary.spans[0]
-            rows.append((max(factors.ddf), max(factors.dlf), summary.peak_contact_force_n))
+            behind = max(row.contact_force_n for row in summary.vehicles[1:])
+            rows.append((max(factors.ddf), max(factors.dlf), behind))
             print(f"  {name:34s} {mph:3d} mph  {rows[-1][0]:.3f}  {rows[-1][1]:.3f}  "
                   f"{rows[-1][2] / 1e3:6.1f}")  # fmt: skip
         table[name] = rows
@@ -165,7 +174,8 @@ def s2_study(out: Path) -> None:
         axes[0].plot(SPEEDS, values[:, 0], "o-", label=name)
         axes[1].plot(SPEEDS, values[:, 1], "o-", label=name)
         axes[2].plot(SPEEDS, values[:, 2] / 1e3, "o-", label=name)
-    for ax, label in zip(axes, ("DDF", "DLF", "peak contact force, kN"), strict=True):
+    labels = ("DDF", "DLF", "peak contact force behind the locomotive, kN")
+    for ax, label in zip(axes, labels, strict=True):
         ax.set_xlabel("speed, mph")
         ax.set_ylabel(label)
     axes[0].legend(fontsize=7)

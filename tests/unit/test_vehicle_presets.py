@@ -95,7 +95,7 @@ def test_static_wheel_loads_sum_to_the_nominal_weight(name: str, pounds: float) 
     total = sum(row.static_load for row in block(name).wheels)
     assert total == pytest.approx(pounds * LB * STANDARD_GRAVITY, rel=1e-6)
     assert isinstance(load_vehicle(name), CarOnTrucks)
-    assert load_vehicle(name).mass == pytest.approx(pounds * LB, rel=1e-6)
+    assert load_vehicle(name).total_mass == pytest.approx(pounds * LB, rel=1e-6)
 
 
 def test_cooper_e80_axles_and_spacings() -> None:

@@ -217,8 +217,10 @@ class CoupledSystem:
 
     @property
     def nonlinear(self) -> bool:
-        """Whether a step needs an iteration: a contact that can separate or friction."""
-        return self.wheels.law != LINEAR or self.wedges.count > 0
+        """Whether a step needs an iteration: a wheel with a degree of freedom on a contact
+        that can separate, or friction (moving forces alone never do)."""
+        coupled = bool(np.any(self.wheels.dof >= 0))
+        return (coupled and self.wheels.law != LINEAR) or self.wedges.count > 0
 
     @property
     def size(self) -> int:

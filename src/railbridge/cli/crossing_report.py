@@ -138,6 +138,13 @@ def run_crossing(
     from railbridge.solve.crossing import simulate_crossing
 
     scenario = crossing_from_document(document)
+    if scenario.contact != "linear" and scenario.rail_steps_at_ends:
+        print(
+            "railbridge: warning: the structure has no track and an end support that moves: "
+            "the rail steps where the wheels come on and off it, and a contact that separates "
+            "takes that as an impact (give [structure.track] with approaches)",
+            file=sys.stderr,
+        )
     crossing = simulate_crossing(scenario, progress)
     columns = history_columns(crossing, DEFAULT_CUTOFF) if histories is not None else None
     summary = summarise(crossing, DEFAULT_CUTOFF, columns=columns)

@@ -155,6 +155,17 @@ class CrossingScenario:
     sections: tuple[Section, ...] = ()
     irregularity: Irregularity = field(default_factory=Irregularity)
 
+    @property
+    def rail_steps_at_ends(self) -> bool:
+        """Whether the rail steps where the wheels come onto and leave the structure: no track
+        over approaches, and an end support that moves (a spring or a bent). The wheels ride
+        on rigid ground off the structure, so they meet the support's settlement as a step;
+        a contact that separates takes it as an impact."""
+        supports = self.structure.supports
+        return self.structure.track is None and any(
+            support.kind != "rigid" for support in (supports[0], supports[-1])
+        )
+
     def __post_init__(self) -> None:
         if not isinstance(self.irregularity, Irregularity):
             raise InputError("irregularity", self.irregularity, "an Irregularity")

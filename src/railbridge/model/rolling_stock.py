@@ -217,7 +217,7 @@ class Bogie:
                 raise InputError(name, getattr(self, name), "a Suspension")
 
     @property
-    def mass(self) -> float:
+    def total_mass(self) -> float:
         """The truck's mass: frame and wheelsets."""
         return self.frame_mass + len(self.axle_offsets) * self.wheelset_mass
 
@@ -293,7 +293,7 @@ class ThreePieceTruck:
                 )
 
     @property
-    def mass(self) -> float:
+    def total_mass(self) -> float:
         """The truck's mass: two side frames, the bolster and the wheelsets."""
         return (
             2.0 * self.side_frame_mass
@@ -395,9 +395,9 @@ class CarOnTrucks:
         return axles[0] - axles[-1]
 
     @property
-    def mass(self) -> float:
+    def total_mass(self) -> float:
         """The whole vehicle's mass."""
-        return self.body_mass + sum(truck.mass for truck in self.trucks)
+        return self.body_mass + sum(truck.total_mass for truck in self.trucks)
 
 
 @dataclass(frozen=True)

@@ -112,6 +112,23 @@ class VehiclePeaks:
 
 
 @dataclass(frozen=True)
+class SeparationRecord:
+    """One :class:`~railbridge.results.crossing.Separation`, its wheel named (SI units)."""
+
+    wheel: int
+    """1 for the train's first wheel, in the order of the histories' columns."""
+    vehicle: int
+    axle: int
+    rail: int
+    start_s: float
+    end_s: float
+    position_m: float
+    """Where the wheel was when it left the rail (from the structure's start)."""
+    least_force_n: float
+    landing_force_n: float
+
+
+@dataclass(frozen=True)
 class CrossingSummary:
     """Every span's :class:`SpanFactors`, every named section's :class:`SectionPeaks` and
     the crossing's extremes."""
@@ -129,6 +146,8 @@ class CrossingSummary:
     contact: str = "linear"
     """The contact law (:data:`~railbridge.model.crossing.CONTACT_LAWS`)."""
     vehicles: tuple[VehiclePeaks, ...] = ()
+    separation_intervals: tuple[SeparationRecord, ...] = ()
+    """Every interval in which a wheel was off the rail."""
 
     def to_dict(self) -> dict[str, object]:
         """A JSON-ready dictionary (SI units, the unit in every key)."""
@@ -271,6 +290,20 @@ def summarise(
         ),
         contact=CONTACT_LAWS[wheels.law],
         vehicles=vehicle_peaks(crossing, force, filtered, separations, cutoff),
+        separation_intervals=tuple(
+            SeparationRecord(
+                wheel=s.wheel + 1,
+                vehicle=int(wheels.vehicle[s.wheel]) + 1,
+                axle=int(wheels.axle[s.wheel]) + 1,
+                rail=int(wheels.rail[s.wheel]),
+                start_s=s.start,
+                end_s=s.end,
+                position_m=s.position,
+                least_force_n=s.least_force,
+                landing_force_n=s.landing_force,
+            )
+            for s in separations
+        ),
     )
 
 
