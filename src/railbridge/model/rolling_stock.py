@@ -76,6 +76,14 @@ def _check_axles(offsets: tuple[float, ...], field_name: str, diameter: float) -
     return out
 
 
+def _check_truck_axles(truck: Bogie | ThreePieceTruck) -> None:
+    """A truck's wheel radius, and its axles front to rear at least a wheel diameter apart
+    (stored as floats)."""
+    positive("wheel_radius", truck.wheel_radius)
+    axles = _check_axles(truck.axle_offsets, "axle_offsets", 2.0 * truck.wheel_radius)
+    object.__setattr__(truck, "axle_offsets", axles)
+
+
 @dataclass(frozen=True)
 class Suspension:
     """A vertical spring and viscous damper (N/m, N s/m).
@@ -201,12 +209,7 @@ class Bogie:
     wheel_radius: float = FREIGHT_WHEEL_RADIUS
 
     def __post_init__(self) -> None:
-        positive("wheel_radius", self.wheel_radius)
-        object.__setattr__(
-            self,
-            "axle_offsets",
-            _check_axles(self.axle_offsets, "axle_offsets", 2.0 * self.wheel_radius),
-        )
+        _check_truck_axles(self)
         positive("frame_mass", self.frame_mass)
         positive("frame_pitch_inertia", self.frame_pitch_inertia)
         positive("frame_roll_inertia", self.frame_roll_inertia)
@@ -266,12 +269,7 @@ class ThreePieceTruck:
     wheel_radius: float = FREIGHT_WHEEL_RADIUS
 
     def __post_init__(self) -> None:
-        positive("wheel_radius", self.wheel_radius)
-        object.__setattr__(
-            self,
-            "axle_offsets",
-            _check_axles(self.axle_offsets, "axle_offsets", 2.0 * self.wheel_radius),
-        )
+        _check_truck_axles(self)
         positive("side_frame_mass", self.side_frame_mass)
         positive("side_frame_pitch_inertia", self.side_frame_pitch_inertia)
         non_negative("bolster_mass", self.bolster_mass)

@@ -224,6 +224,20 @@ def _base_solve(c: Constants, rhs: Array, solved: Array, x: Array) -> None:  # p
     x[s:] = c.vehicle_inverse @ rhs[s:]
 
 
+@njit(cache=True)
+def _spread_solve(
+    c: Constants, idx: IndexArray, w: Array, values: Array, spread: Array, solved: Array
+) -> None:  # pragma: no cover - compiled
+    """``solved = A_s⁻¹ Σ_i N_i values_i``: one value per coupled wheel spread over the rail
+    under it, then the structure's banded solve."""
+    spread[:] = 0.0
+    for i in range(c.coupled.size):
+        wheel = c.coupled[i]
+        for p in range(idx.shape[1]):
+            spread[idx[wheel, p]] += w[wheel, p] * values[i]
+    _banded_solve(c.band, spread, solved)
+
+
 class Coupling(NamedTuple):
     """Work arrays of :func:`_structure_coupling`, kept from step to step: the 4 x 4 blocks of
     ``touch`` between every two wheels' degrees of freedom (a wheel stays on one element for
@@ -400,12 +414,7 @@ def advance(
         # S is symmetric positive definite: Cholesky, then two triangular solves
         factor = np.asarray(np.linalg.cholesky(schur), dtype=np.float64)
         correction = _cholesky_solve(factor, g)
-        spread[:] = 0.0
-        for i in range(wheels):
-            wheel = c.coupled[i]
-            for p in range(idx.shape[1]):
-                spread[idx[wheel, p]] += w[wheel, p] * correction[i]
-        _banded_solve(c.band, spread, solved)
+        _spread_solve(c, idx, w, correction, spread, solved)
         for k in range(s):
             x[k] -= solved[k]
         x[s:] -= c.vehicle_columns @ correction
@@ -587,12 +596,7 @@ def advance_nonlinear(
         for i in range(wedges):
             memory.slip[i] = new_slip[i]
         # z = x₀ - A₀⁻¹ G λ: +N_i λ_i on the structure, -A_v⁻¹ G_v λ on the vehicles
-        spread[:] = 0.0
-        for i in range(wheels):
-            wheel = c.coupled[i]
-            for p in range(idx.shape[1]):
-                spread[idx[wheel, p]] += w[wheel, p] * lam[i]
-        _banded_solve(c.band, spread, solved)
+        _spread_solve(c, idx, w, lam, spread, solved)
         for k in range(s):
             x[k] += solved[k]
         x[s:] -= e.vehicle_columns @ lam
