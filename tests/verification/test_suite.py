@@ -29,4 +29,5 @@ def test_every_group_is_present() -> None:
         "invariants",
         "structure",
         "coupled",
+        "vehicles",
     }

@@ -431,6 +431,7 @@ def run_all(
     """Every verification case (``quick``: fewer speed parameters; ``refinement``: with the
     long mesh and time-step refinement group, which tells ``progress(fraction, text)``)."""
     from railbridge.verification.structures import refinement_cases, structure_cases
+    from railbridge.verification.vehicles import vehicle_cases
 
     alphas = (0.1, 0.5, 1.0) if quick else (0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0)
     return [
@@ -440,5 +441,6 @@ def run_all(
         *convergence_cases(),
         *invariant_cases(),
         *structure_cases(quick),
+        *vehicle_cases(quick),
         *(refinement_cases(progress=progress) if refinement else []),
     ]
