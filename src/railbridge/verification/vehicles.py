@@ -24,7 +24,6 @@ it is.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import scipy.linalg
@@ -33,7 +32,7 @@ from numpy.typing import NDArray
 from railbridge.assembly.coupled import hertz_coefficient, linearised_hertz_stiffness
 from railbridge.assembly.laws import HERTZ, ElementLaws, contact, wedge, wedge_history
 from railbridge.assembly.vehicles import VehicleBlock, vehicle_blocks, vehicle_frequencies
-from railbridge.model.crossing import CrossingScenario
+from railbridge.model.crossing import ContactLaw, CrossingScenario
 from railbridge.model.integration import GeneralizedAlpha
 from railbridge.model.rolling_stock import (
     FREIGHT_WHEEL_RADIUS,
@@ -50,7 +49,15 @@ from railbridge.profiles.defects import dipped_joint, step
 from railbridge.profiles.irregularity import Irregularity
 from railbridge.results.crossing import Crossing
 from railbridge.solve.coupled_loop import AlphaStep
+from railbridge.solve.coupled_nonlinear import (
+    directions,
+    element_forces,
+    irregularity_of,
+    static_state,
+    system_without_wedges,
+)
 from railbridge.solve.crossing import SOLVERS, coupled_system, simulate_crossing
+from railbridge.solve.excitation import tabulate
 from railbridge.verification.cases import CaseResult
 from railbridge.verification.structures import beam_structure, open_deck_14ft
 
@@ -331,8 +338,26 @@ def static_cases() -> list[CaseResult]:
                 "M g / 8 at every step", float(force[worst]), share, 1e-6,
             )
         )  # fmt: skip
+        # Hertz's static compression from the histories: the law's δ₀ = G P^(2/3) at each
+        # wheel's static load plus the wheel's motion z_w (its rail does not move: rigid track).
+        wheels = crossing.system.wheels
+        coefficient = hertz_coefficient(FREIGHT_WHEEL_RADIUS)
+        compression = coefficient * wheels.static_load ** (2.0 / 3.0) + np.stack(
+            [crossing.histories.displacement[:, dof] for dof in wheels.dof], axis=1
+        )
+        expected = coefficient * share ** (2.0 / 3.0)
+        worst = np.unravel_index(np.argmax(np.abs(compression - expected)), compression.shape)
+        # 1e-6: the Newton tolerance (1e-10 m) against a compression of 0.08 to 0.15 mm.
+        cases.append(
+            CaseResult(
+                GROUP, f"{vehicle.name} standing still: Hertz compression (worst)",
+                "G (M g / 8)^(2/3) (Johnson 1985, Sec. 4.2; G of Jenkins et al. 1974)",
+                float(compression[worst]), expected, 1e-6,
+            )
+        )  # fmt: skip
         bounce = crossing.dof("vehicle1/body/bounce")
         static = vehicle.body_mass * G / (4 * nest)
+        # 1e-9 of the static deflection (about 0.1 m) is the Newton tolerance, 1e-10 m.
         cases.append(
             CaseResult(
                 GROUP, f"{vehicle.name} standing still: largest body bounce",
@@ -340,7 +365,39 @@ def static_cases() -> list[CaseResult]:
                 float(np.max(np.abs(bounce))), 0.0, 1e-9, scale=static,
             )
         )  # fmt: skip
+    cases.append(span_equilibrium_case())
     return cases
+
+
+def span_equilibrium_case() -> CaseResult:
+    """The three-piece car's static state on a flexible 16 m span under Hertz contact
+    (:func:`railbridge.solve.coupled_nonlinear.static_state`, Newton's method): the wheel
+    loads redistribute, but their sum is the car's weight. A rigid translation of the car
+    strains no spring, so the vehicle's equations summed over it leave ``Σ (F_i - P_i) = 0``.
+    """
+    vehicle = three_piece_car()
+    scenario = CrossingScenario(
+        beam_structure((16.0,), elements=16, flexural_rigidity=2e9, mass_per_length=2e3),
+        Train(vehicle.name, (vehicle,), ()), 1.0, time_step=1.0, contact="hertz",
+    )  # fmt: skip
+    system = coupled_system(scenario)
+    # at t = 15 s the front axle is at 15 m, the rear one at 15 m - 14.03 m: all on the span
+    table = tabulate(system, scenario.speed, scenario.time_step, 15, 1)
+    z = static_state(system, table, 0)
+    wheels = int(np.count_nonzero(system.wheels.dof >= 0))
+    g = directions(system, table.index[0], table.weight[0])[:, :wheels]
+    r, _ = irregularity_of(system, table, 0)
+    free = system_without_wedges(system)
+    compression = g.T @ z - r[:wheels]
+    state = element_forces(free, compression, np.zeros(wheels), 0.0, np.zeros(0))
+    force = state.force + system.wheels.static_load
+    # 1e-8: Newton's last correction (below 1e-10 m) through 1.5e9 N/m per wheel is 0.15 N
+    # a wheel, 1e-6 of the weight at worst; quadratic convergence leaves far less.
+    return CaseResult(
+        GROUP, "three-piece car static on a flexible span (Hertz): sum of wheel loads",
+        "the car's weight M g (translational equilibrium)",
+        float(np.sum(force)), vehicle.mass * G, 1e-8,
+    )  # fmt: skip
 
 
 def hertz_cases() -> list[CaseResult]:
@@ -543,16 +600,15 @@ def friction_cases() -> list[CaseResult]:
 DROP = {"mass": 1000.0, "speed": 20.0, "height": 0.02, "ramp": 0.01, "start": 3.0}
 
 
-def drop_crossing(time_step: float, contact: str = "hertz") -> Crossing:
-    """The wheel-drop run (:data:`DROP`) at ``time_step``: the wheels roll off the rigid span
-    onto rigid ground and meet the ramp at ``x = start``."""
+def drop_crossing(time_step: float, law: ContactLaw = "hertz") -> Crossing:
+    """The wheel-drop run (:data:`DROP`) at ``time_step`` under contact ``law``: the wheels
+    roll off the rigid span onto rigid ground and meet the ramp at ``x = start``."""
     mass = MovingOscillator("moving mass", 0.0, DROP["mass"], 0.0)
     start, ramp = DROP["start"], DROP["ramp"]
     flight = math.sqrt(2.0 * DROP["height"] / G)
     scenario = CrossingScenario(
         rigid_span(), Train(mass.name, (mass,), ()), DROP["speed"], time_step=time_step,
-        contact=contact,  # type: ignore[arg-type]
-        contact_stiffness=None if contact == "hertz" else 1e9,
+        contact=law, contact_stiffness=None if law == "hertz" else 1e9,
         run_out=start + DROP["speed"] * flight + 0.1,
         irregularity=Irregularity(track=step(start + 0.5 * ramp, DROP["height"], ramp, 50.0)),
     )  # fmt: skip
@@ -564,7 +620,7 @@ def landing_time(crossing: Crossing, static_compression: float) -> float:
     last step and the next one bracket it; within the step it is where the gap
     ``δ₀ + z_w - r`` (rigid ground: no rail deflection) crosses zero, linearly."""
     flight = next(s for s in crossing.separations() if s.wheel == 0)
-    k = int(round(flight.end / crossing.time_step))
+    k = round(flight.end / crossing.time_step)
     label = crossing.system.dofs.labels[int(crossing.system.wheels.dof[0])]
     gap = static_compression + crossing.dof(label) - crossing.irregularity_seen()[:, 0]
     return float(crossing.time[k] - crossing.time_step * gap[k] / (gap[k + 1] - gap[k]))
@@ -578,25 +634,27 @@ def drop_cases(time_steps: tuple[float, ...] = (4e-4, 2e-4, 1e-4)) -> list[CaseR
     ``t_r`` and flies, ``z̈ = g``, over a rail that is down by ``h`` after ``b/V`` (0.5 ms,
     when the wheel has fallen 1 μm). It lands when ``z_w = h - δ₀``: at ``t_r + τ`` with
     ``½ g τ² = h - δ₀``, to within the 9 μs of unloading. The step rule sees the force drop
-    at the step instants, so the simulated flight starts up to a step late: the error is of
-    first order in ``Δt``.
+    only at the step instants: the simulated landing is late by half a step (measured 0.51,
+    0.50 and 0.50 Δt at 0.4, 0.2 and 0.1 ms, with ρ∞ = 0.8 and 1 alike), an error of first
+    order in ``Δt``.
     """
     cases = []
     load = 0.5 * DROP["mass"] * G
     ramp_start = DROP["start"] / DROP["speed"]
-    for contact, static in (
+    laws: tuple[tuple[ContactLaw, float], ...] = (
         ("hertz", hertz_coefficient(FREIGHT_WHEEL_RADIUS) * load ** (2.0 / 3.0)),
         ("linear-unilateral", load / 1e9),
-    ):
+    )
+    for law, static in laws:
         flight = math.sqrt(2.0 * (DROP["height"] - static) / G)
-        steps = time_steps if contact == "hertz" else time_steps[-1:]
+        steps = time_steps if law == "hertz" else time_steps[-1:]
         errors = []
         for dt in steps:
-            ours = landing_time(drop_crossing(dt, contact), static) - ramp_start
+            ours = landing_time(drop_crossing(dt, law), static) - ramp_start
             errors.append(ours - flight)
             cases.append(
                 CaseResult(
-                    GROUP, f"wheel drop, {contact}, dt = {dt * 1e3:g} ms: flight time (s)",
+                    GROUP, f"wheel drop, {law}, dt = {dt * 1e3:g} ms: flight time (s)",
                     "free flight: 1/2 g t^2 = h - delta_0 (tolerance: one step + 9 us)",
                     ours, flight, (dt + 9e-6) / flight,
                 )
@@ -605,7 +663,7 @@ def drop_cases(time_steps: tuple[float, ...] = (4e-4, 2e-4, 1e-4)) -> list[CaseR
             order = math.log2(abs(errors[-2] / errors[-1]))
             cases.append(
                 CaseResult(
-                    GROUP, f"wheel drop, {contact}: observed order of the landing time error",
+                    GROUP, f"wheel drop, {law}: observed order of the landing time error",
                     f"first order (step-resolved take-off and landing), dt {steps[-2] * 1e3:g}"
                     f" -> {steps[-1] * 1e3:g} ms",
                     order, 1.0, 0.1,
@@ -637,15 +695,16 @@ def agreement_crossing(solver: str, time_step: float = 5e-4) -> Crossing:
 def agreement_cases() -> list[CaseResult]:
     """The compiled and the reference nonlinear solvers on one crossing whose wheels fly.
 
-    Both stop Newton's iteration when its correction is below ``1e-10 m``
-    (:data:`railbridge.solve.coupled_nonlinear.TOLERANCE`); the compiled loop reuses its
-    factor, so it converges linearly and its last iterate can differ from the reference's
-    by about that. Through a contact stiffness of 1.5e9 N/m that is 0.15 N per step (4e-7 of
-    the peak), and the differences add up over the 1,800 steps and are amplified by each
-    flight and landing: measured 9e-5 of the peak contact force and 3e-6 of the peak
-    displacement, 5e-6 of the peak wedge force (with the stopping tolerance lowered to 1e-13 m
-    in a diagnostic run: 4e-8 and 1e-9 of the peaks). The tolerances are three to seven times
-    the measured differences.
+    Both stop Newton's iteration at ``1e-10 m``
+    (:data:`railbridge.solve.coupled_nonlinear.TOLERANCE`): the reference on its correction,
+    the compiled loop on the residual of its equations condensed onto the elements, reusing
+    its factor while the tangents change by less than a quarter (there it converges only
+    linearly), so their last iterates can differ by about that. Through a contact stiffness
+    of 1.5e9 N/m that is 0.15 N per step (4e-7 of the peak); the differences add up over the
+    1,800 steps and each flight and landing amplifies them: measured 9e-5 of the peak
+    contact force, 5e-6 of the peak wedge force and 3e-6 of the peak displacement (with the
+    stopping tolerance lowered to 1e-13 m in a diagnostic run: 4e-8 and 1e-9 of the peaks).
+    The tolerances are three to seven times the measured differences.
     """
     fast, reference = agreement_crossing("fast"), agreement_crossing("reference")
     flights = len(reference.separations())
