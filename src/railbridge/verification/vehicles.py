@@ -8,10 +8,10 @@ or the nonlinear crossing solvers on a problem with an independent answer:
   what is on it), and the symmetry of a body-bounce mode;
 * the static state on rigid track: each wheel's share of the weight, a car standing still
   (its wheels keep their loads, its body does not move), Hertz's static compression
-  ``δ₀ = G P^{2/3}`` (Johnson, *Contact Mechanics*, 1985, Sec. 4.2) and its linearisation;
+  ``δ₀ = G P^{2/3}`` (Johnson, *Contact Mechanics*, 1985, Ch. 4) and its linearisation;
 * a wheel dropping off a step lands when free flight says, the error falling with ``Δt``;
 * a mass on a spring with Coulomb friction (the wedge law) loses ``4F/k`` of amplitude per
-  cycle (Den Hartog, *Mechanical Vibrations*, 4th ed., 1956, Sec. 8.3);
+  cycle (Den Hartog, *Mechanical Vibrations*, 4th ed., 1956, on Coulomb damping);
 * the energy a wedge dissipates per cycle of a harmonic stroke is the area of its stick–slip
   loop, a parallelogram (constant control) or a quadrilateral (variable control);
 * the compiled and the reference nonlinear solvers agree on a three-piece-truck car whose
@@ -226,7 +226,7 @@ def frequency_cases() -> list[CaseResult]:
     ours = vehicle_frequencies(block_of(three_piece_car(adapter=RATIO * NEST)))[:3]
     cases.append(
         CaseResult(
-            GROUP, "three-piece car, stiff adapters: body bounce, pitch, roll (worst)",
+            GROUP, "three-piece car, stiff adapters: body bounce, pitch, roll",
             "sqrt(4 k_n / (M_b + 2 m_bolster)), sqrt(4 k_n l^2 / I_b), sqrt(4 k_n d_n^2 / J_b)",
             *_worst(ours, body), FREQUENCY_TOLERANCE,
         )
@@ -246,15 +246,16 @@ def frequency_cases() -> list[CaseResult]:
     ours = vehicle_frequencies(block_of(three_piece_car(body_scale=RATIO)))[3:]
     cases.append(
         CaseResult(
-            GROUP, "three-piece car, heavy body: side-frame bounce and pitch (worst)",
+            GROUP, "three-piece car, heavy body: side-frame bounce, pitch (worst)",
             "sqrt((2 k_a + k_n) / m_sf), sqrt(2 k_a a^2 / I_sf), over 2 pi",
             *_worst(ours, frames), FREQUENCY_TOLERANCE,
         )
     )  # fmt: skip
     cases.append(
         CaseResult(
-            GROUP, "bogie car: body-bounce mode symmetric (pitch, roll, frame difference)",
-            "symmetry of the car: |l theta| + |d phi| + |z_f1 - z_f2| = 0 (relative to |z_b|)",
+            GROUP, "bogie car: body-bounce mode symmetric",
+            "symmetry: |l theta| + |d phi| + |z_f1 - z_f2| = 0 (pitch, roll, frame difference; "
+            "relative to |z_b|)",
             bounce_mode_asymmetry(block_of(bogie_car())), 0.0, 1e-9, scale=1.0,
         )
     )  # fmt: skip
@@ -334,7 +335,7 @@ def static_cases() -> list[CaseResult]:
         # iteration leaves (below 1e-10 m): 0.2 N, about 1e-6 of the wheel load.
         cases.append(
             CaseResult(
-                GROUP, f"{vehicle.name} standing still (Hertz): contact forces (worst)",
+                GROUP, f"{vehicle.name} standing (Hertz): contact forces (worst)",
                 "M g / 8 at every step", float(force[worst]), share, 1e-6,
             )
         )  # fmt: skip
@@ -350,8 +351,8 @@ def static_cases() -> list[CaseResult]:
         # 1e-6: the Newton tolerance (1e-10 m) against a compression of 0.08 to 0.15 mm.
         cases.append(
             CaseResult(
-                GROUP, f"{vehicle.name} standing still: Hertz compression (worst)",
-                "G (M g / 8)^(2/3) (Johnson 1985, Sec. 4.2; G of Jenkins et al. 1974)",
+                GROUP, f"{vehicle.name} standing: Hertz compression (worst)",
+                "G (M g / 8)^(2/3) (Johnson 1985, Ch. 4; G of Jenkins et al. 1974)",
                 float(compression[worst]), expected, 1e-6,
             )
         )  # fmt: skip
@@ -360,7 +361,7 @@ def static_cases() -> list[CaseResult]:
         # 1e-9 of the static deflection (about 0.1 m) is the Newton tolerance, 1e-10 m.
         cases.append(
             CaseResult(
-                GROUP, f"{vehicle.name} standing still: largest body bounce",
+                GROUP, f"{vehicle.name} standing: largest body bounce",
                 "0 (relative to M_b g / 4 k, the body's static deflection on its springs)",
                 float(np.max(np.abs(bounce))), 0.0, 1e-9, scale=static,
             )
@@ -394,7 +395,7 @@ def span_equilibrium_case() -> CaseResult:
     # 1e-8: Newton's last correction (below 1e-10 m) through 1.5e9 N/m per wheel is 0.15 N
     # a wheel, 1e-6 of the weight at worst; quadratic convergence leaves far less.
     return CaseResult(
-        GROUP, "three-piece car static on a flexible span (Hertz): sum of wheel loads",
+        GROUP, "three-piece car, static on a flexible span: sum of wheel loads",
         "the car's weight M g (translational equilibrium)",
         float(np.sum(force)), vehicle.mass * G, 1e-8,
     )  # fmt: skip
@@ -402,7 +403,7 @@ def span_equilibrium_case() -> CaseResult:
 
 def hertz_cases() -> list[CaseResult]:
     """Hertz's law at a freight car's static wheel load: the static compression, the force
-    at twice it, and the linearised stiffness (Johnson 1985, Sec. 4.2: ``P ∝ δ^{3/2}``)."""
+    at twice it, and the linearised stiffness (Johnson 1985, Ch. 4: ``P ∝ δ^{3/2}``)."""
     load = three_piece_car().mass * G / 8
     coefficient = hertz_coefficient(FREIGHT_WHEEL_RADIUS)
     static = coefficient * load ** (2.0 / 3.0)
@@ -573,7 +574,7 @@ def _peaks(history: Array) -> Array:
 
 def friction_cases() -> list[CaseResult]:
     """A mass on a spring with Coulomb friction loses ``4F/k`` of amplitude per cycle (Den
-    Hartog 1956, Sec. 8.3): each half cycle is a free vibration about ``±F/k``."""
+    Hartog 1956): each half cycle is a free vibration about ``±F/k``."""
     mass, stiffness = 1000.0, 1000.0 * (2.0 * math.pi) ** 2  # 1 Hz
     amplitude, friction = 0.01, 0.01 * stiffness * 0.01  # F/k = 1 % of the amplitude
     # Tolerance 1e-5: the stick spring (k_s = 1e4 k) adds back about (k/k_s)(F/kA) = 1e-6 of
@@ -589,8 +590,8 @@ def friction_cases() -> list[CaseResult]:
     decrement = float((peaks[0] - peaks[cycles]) / cycles)
     return [
         CaseResult(
-            GROUP, f"friction oscillator: amplitude lost per cycle, {cycles} cycles",
-            "4 F / k (Den Hartog 1956, Sec. 8.3)", decrement, 4.0 * friction / stiffness, 1e-5,
+            GROUP, f"friction oscillator: amplitude lost per cycle ({cycles} cycles)",
+            "4 F / k (Den Hartog 1956)", decrement, 4.0 * friction / stiffness, 1e-5,
         )
     ]  # fmt: skip
 
@@ -663,7 +664,7 @@ def drop_cases(time_steps: tuple[float, ...] = (4e-4, 2e-4, 1e-4)) -> list[CaseR
             order = math.log2(abs(errors[-2] / errors[-1]))
             cases.append(
                 CaseResult(
-                    GROUP, f"wheel drop, {law}: observed order of the landing time error",
+                    GROUP, f"wheel drop, {law}: observed order of the landing error",
                     f"first order (step-resolved take-off and landing), dt {steps[-2] * 1e3:g}"
                     f" -> {steps[-1] * 1e3:g} ms",
                     order, 1.0, 0.1,
@@ -717,7 +718,7 @@ def agreement_cases() -> list[CaseResult]:
         worst = np.unravel_index(np.argmax(np.abs(ours - expected)), ours.shape)
         cases.append(
             CaseResult(
-                GROUP, f"fast vs reference, three-piece car over a joint: {name} (worst)",
+                GROUP, f"fast vs reference, car over a joint: {name} (worst)",
                 f"the reference solver ({flights} flights); error relative to the peak",
                 float(ours[worst]), float(expected[worst]), AGREEMENT_TOLERANCES[name],
                 scale=float(np.max(np.abs(expected))),
