@@ -38,9 +38,15 @@ def test_linear_may_pull() -> None:
 
 
 def test_unilateral_in_contact() -> None:
-    # P + k δ = 1e5 - 5e4 = 5e4 > 0, plus c δ̇ = 1e5 (-0.2) = -2e4: F = 3e4, slopes (k, c)
+    # Hunt–Crossley: F_e = P + k δ = 1e5 - 5e4 = 5e4 > 0; F = F_e (1 + (c/P) δ̇)
+    # = 5e4 (1 + 1 x (-0.2)) = 4e4; ∂F/∂δ = k (1 + (c/P) δ̇) = 0.8 k, ∂F/∂δ̇ = (c/P) F_e = 5e4
     force, slope, viscous = contact(LINEAR_UNILATERAL, K, C, GH, P, -5e-5, -0.2)
-    assert close(force, 3.0e4) and slope == K and viscous == C
+    assert close(force, 4.0e4) and close(slope, 0.8 * K) and close(viscous, 5.0e4)
+
+
+def test_unilateral_damping_is_the_given_one_at_the_static_load() -> None:
+    # At δ = 0 (F_e = P) the damper's coefficient ∂F/∂δ̇ = (c/P) P = c
+    assert close(contact(LINEAR_UNILATERAL, K, C, GH, P, 0.0, 0.3)[2], C)
 
 
 def test_unilateral_spring_open() -> None:
@@ -49,8 +55,8 @@ def test_unilateral_spring_open() -> None:
 
 
 def test_unilateral_damper_cannot_pull() -> None:
-    # P + k δ = 5e4 > 0 but c δ̇ = -1e5: the sum would pull, so the force is 0
-    assert contact(LINEAR_UNILATERAL, K, C, GH, P, -5e-5, -1.0) == (0.0, 0.0, 0.0)
+    # F_e = 5e4 > 0 but 1 + (c/P) δ̇ = 1 - 1.5 < 0: the damped force would pull, so it is 0
+    assert contact(LINEAR_UNILATERAL, K, C, GH, P, -5e-5, -1.5) == (0.0, 0.0, 0.0)
 
 
 def test_hertz_at_static_compression() -> None:
@@ -68,9 +74,10 @@ def test_hertz_power_law() -> None:
 
 
 def test_hertz_with_damping() -> None:
-    # at δ = 0 with δ̇ = 0.1: F = P + c δ̇ = 1e5 + 1e4
+    # at δ = 0 (F_e = P) with δ̇ = 0.1: F = P (1 + (c/P) δ̇) = P + c δ̇ = 1e5 + 1e4, and the
+    # damping coefficient there is c
     force, _, viscous = contact(HERTZ, 0.0, C, GH, P, 0.0, 0.1)
-    assert close(force, 1.1e5) and viscous == C
+    assert close(force, 1.1e5) and close(viscous, C)
 
 
 def test_hertz_separated() -> None:
@@ -80,17 +87,18 @@ def test_hertz_separated() -> None:
 
 
 def test_hertz_damper_cannot_pull() -> None:
-    # δ = 0 (F_elastic = P = 1e5) and c δ̇ = 1e5 (-2) = -2e5: the sum would pull, so 0
+    # δ = 0 (F_e = P = 1e5) and 1 + (c/P) δ̇ = 1 - 2 < 0: the damped force would pull, so 0
     assert contact(HERTZ, 0.0, C, GH, P, 0.0, -2.0) == (0.0, 0.0, 0.0)
 
 
-def test_hertz_damper_jumps_at_touchdown() -> None:
-    # As documented: the damper acts only in contact, so at touchdown with δ̇ > 0 the force
-    # jumps from 0 to c δ̇ (here 1e5 N s/m * 1 m/s = 1e5 N) as δ₀ + δ passes 0.
+def test_hertz_damper_is_continuous_at_touchdown() -> None:
+    # Hunt–Crossley: the damper scales with F_e, so at touchdown (δ₀ + δ -> 0, δ̇ = 1 m/s)
+    # the force goes to 0 from both sides: just in contact, F_e = (1e-9 δ₀ / G)^(3/2) is
+    # (1e-9)^(3/2) P = 3.2e-9 P, times 1 + (c/P) δ̇ = 2: 6.3e-9 P, not c δ̇ = 1e5 N.
     static = GH * P ** (2 / 3)
     before = contact(HERTZ, 0.0, C, GH, P, -static * (1 + 1e-9), 1.0)[0]
     after = contact(HERTZ, 0.0, C, GH, P, -static * (1 - 1e-9), 1.0)[0]
-    assert before == 0.0 and close(after, C * 1.0, rel=1e-6)
+    assert before == 0.0 and close(after, 2.0 * (1e-9) ** 1.5 * P, rel=1e-6)
 
 
 # Wedge law: F_w = F_w0 + k_w s; limits c F_w (compression), -e F_w (extension)

@@ -9,7 +9,6 @@ import math
 import numpy as np
 import pytest
 
-from railbridge.errors import SimulationError
 from railbridge.model.crossing import CrossingScenario
 from railbridge.model.integration import GeneralizedAlpha
 from railbridge.model.train import Train
@@ -96,35 +95,31 @@ def test_agreement_case_has_flights(agreement: tuple[Crossing, Crossing]) -> Non
     assert len(fast.separations()) == len(reference.separations())
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="fast and reference differ by 9e-5 of the peak contact force on this crossing: "
-    "both stop Newton at 1e-10 m (coupled_nonlinear.TOLERANCE; the reference on its "
-    "correction, the compiled loop on its condensed residual with a reused factor), and the "
-    "flights amplify the difference; with the tolerance at 1e-13 m they agree to 4e-8",
-)
 def test_solvers_agree_to_a_millionth(agreement: tuple[Crossing, Crossing]) -> None:
-    # The expectation: agreement to about 1e-6 of the peak contact force.
+    # Agreement to 1e-6 of the peak contact force where wheels fly: both solvers stop Newton
+    # at 1e-12 m (coupled_nonlinear.TOLERANCE), 1.5 mN through the contact per step;
+    # measured 2.3e-7 (at 1e-10 m it was 9e-5: the flights amplify what the iteration leaves).
     fast, reference = agreement
     expected = reference.contact_force()
     error = np.max(np.abs(fast.contact_force() - expected)) / np.max(np.abs(expected))
     assert error <= 1e-6
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=SimulationError,
-    reason="both solvers stop at t = 0.2005 s with contact damping 2e5 N s/m: the damped "
-    "Hertz force jumps from 0 to c δ̇ at touchdown (assembly.laws.contact), and the "
-    "reference's Newton iterates cycle between axle 1 off the rail (δ₀ + δ = -0.48 μm, "
-    "F = 0) and on it (+0.02 μm, F = c δ̇ = 3.2 kN); 0, 1e3 and 2e4 N s/m run through",
-)
 def test_damped_contact_lands() -> None:
-    # The three-piece car over a 5 mm, 0.5 m vee joint at 20 m/s with contact damping.
+    # The three-piece car over a 5 mm, 0.5 m vee joint at 20 m/s with a large contact damper
+    # (2e5 N s/m): with a plain dashpot the force jumped from 0 to c δ̇ at touchdown and
+    # Newton cycled there (the run stopped at t = 0.2005 s); the Hunt–Crossley damper of
+    # assembly.laws is continuous there, so the run goes through, wheels fly and land, and
+    # the fast solver agrees with the reference to 1e-6 of the peak force (measured 1e-8).
     structure = open_deck_14ft(4)
     joint = dipped_joint(0.5 * structure.length, 0.005, 0.5, shape="vee")
     scenario = CrossingScenario(
         structure, Train("car", (vehicles.three_piece_car(),), ()), 20.0, time_step=5e-4,
         contact="hertz", contact_damping=2e5, irregularity=Irregularity(track=joint),
     )  # fmt: skip
-    assert simulate_crossing(scenario).time.size > 0
+    fast = simulate_crossing(scenario)
+    reference = simulate_crossing(scenario, solver="reference")
+    assert fast.separations()
+    expected = reference.contact_force()
+    error = np.max(np.abs(fast.contact_force() - expected)) / np.max(expected)
+    assert error <= 1e-6

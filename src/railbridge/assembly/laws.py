@@ -11,12 +11,19 @@ the contact force ``F`` (on the rail, downward positive) and its derivatives by 
 ``δ̇``. The element's force on the system is ``F - P`` (the static part is in the loads).
 
 * :data:`LINEAR`: ``F = P + k δ + c δ̇``, which may pull (today's bilateral spring);
-* :data:`LINEAR_UNILATERAL`: the same while the spring is compressed (``P + k δ > 0``) and
-  the force is not negative, else 0: the wheel flies;
-* :data:`HERTZ`: ``F = ((δ₀ + δ)/G)^{3/2} + c δ̇`` while ``δ₀ + δ > 0`` and the force is not
-  negative, else 0, with ``δ₀ = G P^{2/3}`` the static compression (Hertz's law for new
-  conical treads, ``G = 4.57·10⁻⁸ R^{-0.149}`` m N^{-2/3}: Jenkins et al. 1974; Zhai,
-  *Vehicle–Track Coupled Dynamics*, 2020, Sec. 2.4).
+* :data:`LINEAR_UNILATERAL`: ``F = F_e (1 + (c/P) δ̇)`` with the spring's ``F_e = P + k δ``
+  while it is compressed (``F_e > 0``) and the force is not negative, else 0: the wheel
+  flies;
+* :data:`HERTZ`: the same with ``F_e = ((δ₀ + δ)/G)^{3/2}`` while ``δ₀ + δ > 0``, with
+  ``δ₀ = G P^{2/3}`` the static compression (Hertz's law for new conical treads,
+  ``G = 4.57·10⁻⁸ R^{-0.149}`` m N^{-2/3}: Jenkins et al. 1974; Zhai, *Vehicle–Track Coupled
+  Dynamics*, 2020, Sec. 2.4).
+
+The unilateral laws damp as Hunt and Crossley ("Coefficient of restitution interpreted as
+damping in vibroimpact", *J. Appl. Mech.* 42, 1975): the damper scales with the elastic force,
+so that it is ``c`` at the static load and vanishes with the compression. A plain dashpot
+``c δ̇`` would make the force jump from 0 to ``c δ̇`` at touchdown, where Newton's iteration
+then cycles between the wheel on and off the rail; this law is continuous there.
 
 **Friction wedges** (:class:`~railbridge.model.rolling_stock.FrictionWedges`): a Jenkins
 element, a stick spring ``k_s`` in series with a Coulomb slider whose limits follow the
@@ -58,21 +65,23 @@ def contact(
         return static_load + stiffness * compression + damping * rate, stiffness, damping
     if law == LINEAR_UNILATERAL:
         elastic = static_load + stiffness * compression
-        if elastic <= 0.0:
+        slope = stiffness
+    else:
+        squeeze = coefficient * static_load ** (2.0 / 3.0) + compression
+        if squeeze <= 0.0:
             return 0.0, 0.0, 0.0
-        force = elastic + damping * rate
-        if force <= 0.0:
-            return 0.0, 0.0, 0.0
-        return force, stiffness, damping
-    squeeze = coefficient * static_load ** (2.0 / 3.0) + compression
-    if squeeze <= 0.0:
+        root = math.sqrt(squeeze / coefficient)
+        elastic = squeeze / coefficient * root
+        slope = 1.5 * root / coefficient
+    if elastic <= 0.0:
         return 0.0, 0.0, 0.0
-    root = math.sqrt(squeeze / coefficient)
-    elastic = squeeze / coefficient * root
-    force = elastic + damping * rate
+    # Hunt–Crossley: the damper scales with the elastic force, so the force is continuous
+    # where the wheel touches down (no jump c δ̇ at zero compression)
+    scale = damping / static_load
+    force = elastic * (1.0 + scale * rate)
     if force <= 0.0:
         return 0.0, 0.0, 0.0
-    return force, 1.5 * root / coefficient, damping
+    return force, slope * (1.0 + scale * rate), scale * elastic
 
 
 @njit(cache=True)

@@ -423,6 +423,10 @@ def advance(
     return 0
 
 
+#: A Newton iteration that does not cut the residual by this factor gets a new factor.
+CONTRACTION = 0.25
+
+
 class Elements(NamedTuple):
     """The force elements of a nonlinear system (:mod:`railbridge.solve.coupled_nonlinear`):
     the coupled wheels, then the wedges.
@@ -479,9 +483,11 @@ def advance_nonlinear(
     Each step: ``x₀ = A₀⁻¹ b``; the elements' strokes ``y = Gᵀ z`` then solve the small
     system ``y = Gᵀ x₀ - (1-α_f) H φ(y)``, ``H = Gᵀ A₀⁻¹ G``, by Newton's method (its
     Jacobian ``I + H D`` in the symmetric form ``I + D^{1/2} H D^{1/2}``, factorized when
-    the tangents ``D`` change by more than a quarter, else reused); then ``z = x₀ - A₀⁻¹ G
-    (1-α_f) φ``. Returns ``(0, iterations)``, ``(step, ·)`` for a step that diverged, or
-    ``(-step, ·)`` for one whose iteration did not converge."""
+    a tangent in ``D`` changes by more than a quarter or from or to 0, or an iteration cuts
+    the residual by less than :data:`CONTRACTION`, and reused otherwise within the step);
+    then ``z = x₀ - A₀⁻¹ G (1-α_f) φ``. Returns
+    ``(0, iterations)``, ``(step, ·)`` for a step that diverged, or ``(-step, ·)`` for one
+    whose iteration did not converge."""
     af, beta, gamma, dt = c.rule[1], c.rule[2], c.rule[3], c.rule[4]
     c1 = gamma / (beta * dt)
     tolerance = e.control[0]
@@ -541,7 +547,8 @@ def advance_nonlinear(
                 total += h[i, j] * memory.force[j]
             y[i] = b[i] - (1.0 - af) * total
         converged = False
-        fresh = True
+        previous = np.inf
+        have_factor = False  # H has changed: a new factor for the step's first correction
         for _ in range(most):
             iterations += 1
             for i in range(m):
@@ -563,13 +570,18 @@ def advance_nonlinear(
             if worst <= tolerance * max(1.0, size):
                 converged = True
                 break
-            refactor = fresh
+            # a new factor for the step's first correction (H has changed), and again when a
+            # wheel has left or met the rail or a wedge stuck or slid since (a tangent became
+            # or stopped being 0), a tangent changed by more than a quarter, or the last
+            # iteration did not cut the residual by CONTRACTION
+            refactor = not have_factor or worst > CONTRACTION * previous
+            previous = worst
             for i in range(m):
                 d = (1.0 - af) * max(tangent[i], 0.0)
                 if (d == 0.0) != (factored[i] == 0.0) or abs(d - factored[i]) > 0.25 * d:
                     refactor = True
             if refactor:
-                fresh = False
+                have_factor = True
                 for i in range(m):
                     factored[i] = (1.0 - af) * max(tangent[i], 0.0)
                     root[i] = np.sqrt(factored[i])

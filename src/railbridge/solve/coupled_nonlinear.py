@@ -50,9 +50,11 @@ from railbridge.solve.excitation import Excitation, tabulate
 Array = NDArray[np.float64]
 
 #: Newton's iteration stops when its correction is below this many metres (radians, for a
-#: rotation) times ``max(1, |z|∞)``; a tenth of a nanometre against wheel compressions of
-#: 0.1 mm and deflections of millimetres.
-TOLERANCE = 1e-10
+#: rotation) times ``max(1, |z|∞)``: a picometre against wheel compressions of 0.1 mm and
+#: deflections of millimetres, a contact force within about 2 mN. Flights amplify the
+#: difference the iteration leaves: at 1e-10 the fast and the reference solvers differed by
+#: 9e-5 of the peak contact force over a joint, at 1e-13 by 4e-8.
+TOLERANCE = 1e-12
 #: Most iterations in one step before the run is stopped as not converging.
 MAX_ITERATIONS = 60
 

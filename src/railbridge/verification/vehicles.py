@@ -319,7 +319,7 @@ def static_cases() -> list[CaseResult]:
         (bogie_car(), SECONDARY),
         (three_piece_car(), NEST),
     ):
-        share = vehicle.mass * G / vehicle.wheel_count
+        share = vehicle.total_mass * G / vehicle.wheel_count
         loads = np.array([row.static_load for row in block_of(vehicle).wheels])
         cases.append(
             CaseResult(
@@ -397,14 +397,14 @@ def span_equilibrium_case() -> CaseResult:
     return CaseResult(
         GROUP, "three-piece car, static on a flexible span: sum of wheel loads",
         "the car's weight M g (translational equilibrium)",
-        float(np.sum(force)), vehicle.mass * G, 1e-8,
+        float(np.sum(force)), vehicle.total_mass * G, 1e-8,
     )  # fmt: skip
 
 
 def hertz_cases() -> list[CaseResult]:
     """Hertz's law at a freight car's static wheel load: the static compression, the force
     at twice it, and the linearised stiffness (Johnson 1985, Ch. 4: ``P ∝ δ^{3/2}``)."""
-    load = three_piece_car().mass * G / 8
+    load = three_piece_car().total_mass * G / 8
     coefficient = hertz_coefficient(FREIGHT_WHEEL_RADIUS)
     static = coefficient * load ** (2.0 / 3.0)
 
@@ -678,7 +678,7 @@ def drop_cases(time_steps: tuple[float, ...] = (4e-4, 2e-4, 1e-4)) -> list[CaseR
 JOINT = {"depth": 3.5e-3, "length": 0.6}
 #: Tolerances of the agreement case, relative to each quantity's peak (see
 #: :func:`agreement_cases`): contact and wedge forces, displacements.
-AGREEMENT_TOLERANCES = {"contact forces": 3e-4, "wedge forces": 3e-5, "displacements": 2e-5}
+AGREEMENT_TOLERANCES = {"contact forces": 1e-6, "wedge forces": 1e-7, "displacements": 1e-7}
 
 
 def agreement_crossing(solver: str, time_step: float = 5e-4) -> Crossing:
@@ -696,16 +696,16 @@ def agreement_crossing(solver: str, time_step: float = 5e-4) -> Crossing:
 def agreement_cases() -> list[CaseResult]:
     """The compiled and the reference nonlinear solvers on one crossing whose wheels fly.
 
-    Both stop Newton's iteration at ``1e-10 m``
+    Both stop Newton's iteration at ``1e-12 m``
     (:data:`railbridge.solve.coupled_nonlinear.TOLERANCE`): the reference on its correction,
     the compiled loop on the residual of its equations condensed onto the elements, reusing
     its factor while the tangents change by less than a quarter (there it converges only
     linearly), so their last iterates can differ by about that. Through a contact stiffness
-    of 1.5e9 N/m that is 0.15 N per step (4e-7 of the peak); the differences add up over the
-    1,800 steps and each flight and landing amplifies them: measured 9e-5 of the peak
-    contact force, 5e-6 of the peak wedge force and 3e-6 of the peak displacement (with the
-    stopping tolerance lowered to 1e-13 m in a diagnostic run: 4e-8 and 1e-9 of the peaks).
-    The tolerances are three to seven times the measured differences.
+    of 1.5e9 N/m that is 1.5 mN per step; the differences add up over the 1,800 steps and
+    each flight and landing amplifies them: measured 2.3e-7 of the peak contact force,
+    1.6e-8 of the peak wedge force and 7.9e-9 of the peak displacement (at a stopping
+    tolerance of 1e-10 m they were 9e-5, 5e-6 and 3e-6). The tolerances are four to thirteen
+    times the measured differences.
     """
     fast, reference = agreement_crossing("fast"), agreement_crossing("reference")
     flights = len(reference.separations())
