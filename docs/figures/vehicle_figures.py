@@ -5,7 +5,7 @@
 writes ``vehicles-wedge-loop.png`` (a 286k car's wedges under a harmonic stroke),
 ``vehicles-joint.png`` (wheels leaving and landing on a dipped rail joint) and
 ``vehicles-s2.png`` (what trucks and friction wedges change on span S2 at 10 to 60 mph), and
-prints the tables the page quotes. About two minutes on two cores.
+prints the tables the page quotes. Under two minutes on two cores.
 """
 
 from __future__ import annotations
