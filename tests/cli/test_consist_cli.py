@@ -100,3 +100,15 @@ def test_a_bad_train_option_is_one_line(
     err = capsys.readouterr().err.strip()
     assert err.startswith("railbridge: error: ") and "\n" not in err
     assert says in err, err
+
+
+def test_a_vehicle_preset_on_the_thesis_span_says_where_it_runs(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The thesis's span model takes its train presets only; naming a vehicle preset there
+    gets one line that also says where vehicle presets run."""
+    code = main(["run", "--bridge", "uppal1990-open-deck-s2", "--train", "loco-6axle"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert len(err.splitlines()) == 1
+    assert "vehicle presets and consists run over a [structure]" in err

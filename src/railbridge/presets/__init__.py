@@ -103,8 +103,21 @@ def list_presets() -> list[Preset]:
 def _find(name: str, kind: Kind) -> Preset:
     catalog = {key: preset for key, preset in _catalog().items() if preset.kind == kind}
     if name not in catalog:
-        raise InputError(kind, name, f"one of the {kind} presets ({', '.join(sorted(catalog))})")
+        allowed = f"one of the {kind} presets ({', '.join(sorted(catalog))})"
+        if kind == "train" and isinstance(name, str) and ("+" in name or _is_vehicle(name)):
+            allowed += (
+                "; vehicle presets and consists run over a [structure] (a crossing scenario, "
+                "docs/vehicles.md)"
+            )
+        raise InputError(kind, name, allowed)
     return catalog[name]
+
+
+def _is_vehicle(name: str) -> bool:
+    """Whether ``name`` is a vehicle preset (:mod:`railbridge.presets.vehicles`)."""
+    from railbridge.presets.vehicles import vehicle_presets
+
+    return any(preset.name == name for preset in vehicle_presets())
 
 
 def load_train(name: str) -> Train:
