@@ -168,3 +168,41 @@ def test_a_structure_without_track_on_bents_is_warned_of(
     assert main(["run", str(path)]) == 0
     err = capsys.readouterr().err
     assert "no track and an end support that moves" in err
+
+
+def test_static_start_on_random_track_carries_the_train() -> None:
+    """A static start on an FRA class 4 rail under Hertz contact: Newton's method from the
+    linearised solution finds the static state (from zero it found none: on a rail dipping
+    more than the 0.15 mm static compression a wheel starts with no contact and no tangent).
+    In that state the wheels' contact forces carry the whole train: their sum is its weight
+    (every wheel on the approach, no dynamics), to the iteration's 1e-12 m through 1.6e9 N/m,
+    2 mN a wheel against 7.2 MN; 1e-9 relative."""
+    from railbridge.profiles.irregularity import RandomTrack
+    from railbridge.solve.coupled_nonlinear import (
+        directions,
+        element_forces,
+        irregularity_of,
+        static_start_nonlinear,
+    )
+    from railbridge.solve.crossing import coupled_system
+    from railbridge.solve.excitation import tabulate
+
+    base = crossing_from_document(tomllib.loads(EXAMPLE.read_text(encoding="utf-8")))
+    track = RandomTrack("fra", seed=1, start=-70.0, end=90.0, track_class=4)
+    scenario = replace(
+        base, train=consist_train("loco-6axle + 3 x freight-286k-loaded"), contact="hertz",
+        irregularity=Irregularity(random=track), sections=(),
+    )  # fmt: skip
+    system = coupled_system(scenario)
+    z0, _ = static_start_nonlinear(system, scenario.speed, scenario.time_step)
+    table = tabulate(system, scenario.speed, scenario.time_step, 0, 1)
+    g = directions(system, table.index[0], table.weight[0])
+    r, _ = irregularity_of(system, table, 0)
+    state = element_forces(system, g.T @ z0 - r, np.zeros(r.size), 0.0, np.zeros(0))
+    on = system.wheels.dof >= 0
+    weight = float(np.sum(system.wheels.static_load))
+    carried = float(
+        np.sum(state.force[: int(np.count_nonzero(on))] + system.wheels.static_load[on])
+    )
+    assert np.max(np.abs(r)) > 1e-3  # the rail is rough under the train
+    assert carried == pytest.approx(weight, rel=1e-9)

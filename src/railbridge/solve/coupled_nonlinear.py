@@ -44,6 +44,8 @@ from railbridge.solve.coupled_loop import (
     Progress,
     check_finite,
     initial_acceleration,
+    step_matrices,
+    wheel_load,
 )
 from railbridge.solve.excitation import Excitation, tabulate
 
@@ -57,6 +59,9 @@ Array = NDArray[np.float64]
 TOLERANCE = 1e-12
 #: Most iterations in one step before the run is stopped as not converging.
 MAX_ITERATIONS = 60
+#: The fraction of a wheel's linearised contact stiffness that the static state's Newton
+#: tangent keeps where the wheel carries no load (:func:`static_state`).
+REGULAR = 1e-6
 
 
 class Linear(NamedTuple):
@@ -160,8 +165,15 @@ def element_forces(
 def static_state(
     system: CoupledSystem, table: Excitation, row: int, start: Array | None = None
 ) -> Array:
-    """The static solution ``K₀ z + G φ(Gᵀ z - r) = Σ P N`` at one tabulated step, by
-    Newton's method from ``start`` (the wedges carry no friction in a static state)."""
+    """The static solution ``K₀ z + G φ(Gᵀ z - r) = Σ P N`` at one tabulated step (the
+    wedges carry no friction in a static state).
+
+    Newton's method from ``start``, or from the solution with every contact linearised at
+    its static load (:func:`railbridge.solve.coupled_loop.static_start`'s), with a backtracking
+    line search on the residual: on an irregular rail some wheels may carry no load, where
+    the law's tangent is 0; a wheel off the rail keeps a stiffness of :data:`REGULAR` times
+    its linearised contact in the tangent (not in the residual), so that the iteration has
+    a direction while the rest of its vehicle holds it up."""
     linear = linear_part(system)
     g = directions(system, table.index[row], table.weight[row])
     r, _ = irregularity_of(system, table, row)
@@ -169,20 +181,41 @@ def static_state(
     g = g[:, :wheels]
     r = r[:wheels]
     load = static_loads(system, table, row)
-    z = np.zeros(system.size) if start is None else start.copy()
+    if start is None:
+        stiffness, _, _ = step_matrices(system, table, row)
+        start = scipy.sparse.linalg.spsolve(
+            stiffness.tocsc(), wheel_load(system, table, row, static=True)
+        )
+    z = np.asarray(start, dtype=np.float64).copy()
     none = np.zeros(0)
     friction_free = system_without_wedges(system)
-    for _ in range(MAX_ITERATIONS):
+    floor = REGULAR * system.wheels.contact_stiffness[system.wheels.dof >= 0]
+
+    def residual_of(z: Array) -> tuple[Array, ElementState]:
         state = element_forces(friction_free, g.T @ z - r, np.zeros(wheels), 0.0, none)
-        residual = linear.stiffness @ z + g @ state.force - load
-        tangent = linear.stiffness + g @ scipy.sparse.diags(state.tangent) @ g.T
+        return linear.stiffness @ z + g @ state.force - load, state
+
+    residual, state = residual_of(z)
+    for _ in range(MAX_ITERATIONS):
+        tangent = linear.stiffness + g @ scipy.sparse.diags(
+            np.maximum(state.tangent, floor)
+        ) @ g.T
         step = scipy.sparse.linalg.spsolve(tangent.tocsc(), -residual)
-        z = z + step
-        if np.max(np.abs(step)) <= TOLERANCE * max(1.0, float(np.max(np.abs(z)))):
+        size = float(np.max(np.abs(residual)))
+        fraction = 1.0
+        for _ in range(30):  # halve the step until the residual falls
+            trial, trial_state = residual_of(z + fraction * step)
+            if float(np.max(np.abs(trial))) < size or fraction < 1e-6:
+                break
+            fraction *= 0.5
+        z = z + fraction * step
+        residual, state = trial, trial_state
+        if fraction * np.max(np.abs(step)) <= TOLERANCE * max(1.0, float(np.max(np.abs(z)))):
             return np.asarray(z, dtype=np.float64)
     raise SimulationError(
-        "the static state under the train did not converge: a wheel carries no load "
-        "(check the vehicles' static wheel loads and the contact law)"
+        "the static state under the train did not converge: a vehicle may have no wheel on "
+        "the rail (check the irregularity under the train at the start and the vehicles' "
+        "static wheel loads)"
     )
 
 
