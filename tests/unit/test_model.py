@@ -133,3 +133,14 @@ def test_train_size_is_bounded(train2: Train) -> None:
     Train(name="longest", vehicles=(car,) * MAX_VEHICLES, gaps=(1.0,) * (MAX_VEHICLES - 1))
     with pytest.raises(InputError, match="1 to 1000 vehicles"):
         Train(name="x", vehicles=(car,) * (MAX_VEHICLES + 1), gaps=(1.0,) * MAX_VEHICLES)
+
+
+def test_the_thesis_span_model_takes_rigid_cars_only() -> None:
+    """A car on trucks in a thesis scenario is refused in one line naming the train: the
+    thesis's span model (Chapter 4) has rigid cars only; cars on trucks run in crossings."""
+    from railbridge.presets import load_span
+    from railbridge.presets.vehicles import consist_train
+
+    train = consist_train("freight-286k-loaded")
+    with pytest.raises(InputError, match=r"^train: .*rigid cars"):
+        Scenario(span=load_span("uppal1990-open-deck-s2"), train=train, speed=10.0)
