@@ -197,9 +197,8 @@ def static_state(
 
     residual, state = residual_of(z)
     for _ in range(MAX_ITERATIONS):
-        tangent = linear.stiffness + g @ scipy.sparse.diags(
-            np.maximum(state.tangent, floor)
-        ) @ g.T
+        held = scipy.sparse.diags(np.maximum(state.tangent, floor))
+        tangent = linear.stiffness + g @ held @ g.T
         step = scipy.sparse.linalg.spsolve(tangent.tocsc(), -residual)
         size = float(np.max(np.abs(residual)))
         fraction = 1.0
