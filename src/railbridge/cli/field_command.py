@@ -123,6 +123,9 @@ def register(commands: Any) -> None:
     synthesize.add_argument("--dead", help="channel to make dead")
     synthesize.add_argument("--out", default="synthetic-record", help="output folder")
     synthesize.set_defaults(handler=handle_synthesize)
+    from railbridge.cli.calibrate_command import register as register_calibrate
+
+    register_calibrate(actions)
 
 
 def handle_reproduce(arguments: argparse.Namespace) -> int:

@@ -1,0 +1,309 @@
+"""``railbridge field calibrate``: fit the trestle model to the field measurements and predict
+the rows it did not see (:mod:`railbridge.studies.calibrate`)."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+from railbridge.errors import InputError
+
+
+def register(actions: Any) -> None:
+    """Add ``calibrate`` to the ``field`` actions."""
+    from railbridge.studies.calibrate_parameters import PARAMETERS, PROTOCOL_PARAMETERS
+
+    calibrate = actions.add_parser(
+        "calibrate",
+        help="fit bents, damping, EI, track, continuity, vehicle damping to Tables 5.4, 5.7A, "
+        "5.8A by bounded least squares; predict the rows not fitted; the validation protocol",
+    )
+    calibrate.add_argument("--bridge", choices=("s2", "s3"), help="the bridge fitted")
+    calibrate.add_argument(
+        "--fit",
+        nargs="+",
+        default=list(PROTOCOL_PARAMETERS),
+        metavar="PARAM",
+        help=f"parameters to fit, of: {', '.join(PARAMETERS)} (default: %(default)s)",
+    )
+    calibrate.add_argument(
+        "--on", default="10,30,50 mph", help='speeds of the fitted rows (default "%(default)s")'
+    )
+    calibrate.add_argument("--predict", help='speeds of the predicted rows, e.g. "50 mph"')
+    calibrate.add_argument(
+        "--predict-bridge",
+        choices=("s2", "s3"),
+        help="predict this bridge's rows with the fitted parameters (default: --bridge)",
+    )
+    calibrate.add_argument(
+        "--quantities",
+        default="dlf,ddf,rbm",
+        help="measured quantities fitted: dlf (Table 5.7A), ddf (5.8A), rbm (crawl rigid-body "
+        "movement, 5.4) (default %(default)s)",
+    )
+    calibrate.add_argument(
+        "--measured",
+        help="CSV of measured rows replacing the tables' (columns quantity, side, speed_mph, "
+        "value; quantity dlf, ddf or rbm (m); side left or right), e.g. from reduced records",
+    )
+    calibrate.add_argument(
+        "--start", nargs="*", default=[], metavar="P=V", help="start values, e.g. damping=0.5"
+    )
+    calibrate.add_argument(
+        "--bounds", nargs="*", default=[], metavar="P=LO:HI", help="bounds, e.g. chord_ei=0.5:2"
+    )
+    calibrate.add_argument("--model", choices=("pile", "track"), default="pile")
+    calibrate.add_argument("--time-step", default="1 ms", help="time step (default %(default)s)")
+    calibrate.add_argument(
+        "--max-evaluations", type=int, default=40, help="least-squares iterations at most"
+    )
+    calibrate.add_argument(
+        "--protocol",
+        help="run the validation protocol cases instead, e.g. a,b,c: (a) fit 10, 30 mph, "
+        "predict 50; (b) fit S3, predict S2; (c) leave one speed out",
+    )
+    calibrate.add_argument("--out", help="also write calibration.json and predictions.csv here")
+    calibrate.add_argument("--json", action="store_true", help="print the result as JSON")
+    calibrate.set_defaults(handler=handle_calibrate)
+
+
+def _pairs(option: str, items: list[str]) -> dict[str, str]:
+    """``["a=1", ...]`` -> ``{"a": "1"}``; refuses unknown parameters."""
+    from railbridge.studies.calibrate_parameters import PARAMETERS
+
+    found = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or name not in PARAMETERS:
+            raise InputError(option, item, f"PARAM=VALUE with PARAM one of {', '.join(PARAMETERS)}")
+        found[name] = value
+    return found
+
+
+def _number(option: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(option, text, "a number") from None
+    if not math.isfinite(value):
+        raise InputError(option, text, "a finite number")
+    return value
+
+
+def read_measured(
+    path: str, bridge: str, quantities: list[str], speeds: tuple[int, ...]
+) -> list[Any]:
+    """The rows of a ``--measured`` CSV (no thesis prediction beside them)."""
+    from railbridge.studies.calibrate import SIDES, Measured, Row
+
+    try:
+        with Path(path).open(newline="", encoding="utf-8-sig") as stream:
+            table = list(csv.DictReader(stream))
+    except OSError as error:
+        raise InputError("--measured", path, f"a readable CSV file ({error.strerror})") from None
+    rows = []
+    for index, line in enumerate(table):
+        where = f"--measured row {index + 2}"
+        try:
+            quantity, side = line["quantity"].strip(), line["side"].strip()
+            speed, value = int(float(line["speed_mph"])), float(line["value"])
+        except (KeyError, ValueError, AttributeError, TypeError):
+            raise InputError(
+                where, line, "columns quantity, side, speed_mph, value with numbers"
+            ) from None
+        if quantity not in ("dlf", "ddf", "rbm") or side not in SIDES:
+            raise InputError(where, f"{quantity} {side}", "quantity dlf/ddf/rbm, side left/right")
+        if not (math.isfinite(value) and value > 0.0):
+            raise InputError(where, value, "a positive finite value")
+        if quantity in quantities and (quantity == "rbm" or speed in speeds):
+            rows.append(
+                Measured(
+                    Row(bridge, quantity, side, 1 if quantity == "rbm" else speed), value, math.nan
+                )
+            )
+    if not rows:
+        raise InputError("--measured", path, "at least one row of the chosen quantities and speeds")
+    return rows
+
+
+def handle_calibrate(arguments: argparse.Namespace) -> int:
+    """Check every option, then fit (or run the protocol) and print the report."""
+    from railbridge.cli.paths import output_directory
+    from railbridge.io.units import to_si
+    from railbridge.studies.calibrate import (
+        ModelOptions,
+        TrestleModel,
+        calibrate,
+        check_parameters,
+        check_start,
+        defaults,
+        measured_rows,
+        parse_speeds,
+        pooled,
+        validation_protocol,
+    )
+    from railbridge.studies.calibrate_parameters import PARAMETERS
+
+    step = to_si("--time-step", arguments.time_step, "time")
+    if not (math.isfinite(step) and 0.0 < step <= 5e-3):
+        raise InputError("--time-step", arguments.time_step, "a time step from 0 to 5 ms")
+    if arguments.max_evaluations < 1:
+        raise InputError("--max-evaluations", arguments.max_evaluations, "a positive integer")
+    quantities = [q.strip() for q in arguments.quantities.split(",") if q.strip()]
+    if not quantities or any(q not in ("dlf", "ddf", "rbm") for q in quantities):
+        raise InputError("--quantities", arguments.quantities, "a list of dlf, ddf, rbm")
+    names = list(arguments.fit)
+    check_parameters(names, arguments.model)
+    starts = {k: _number(f"--start {k}", v) for k, v in _pairs("--start", arguments.start).items()}
+    bounds = {}
+    for name, text in _pairs("--bounds", arguments.bounds).items():
+        low, sep, high = text.partition(":")
+        if not sep:
+            raise InputError(f"--bounds {name}", text, "LOW:HIGH")
+        bounds[name] = (_number(f"--bounds {name}", low), _number(f"--bounds {name}", high))
+    start = defaults() | starts
+    check_start(
+        names, start, {n: bounds.get(n, (PARAMETERS[n].lower, PARAMETERS[n].upper)) for n in names}
+    )
+    out = None if arguments.out is None else output_directory("--out", arguments.out)
+    model = TrestleModel(
+        ModelOptions(arguments.model, step),
+        progress=lambda text: print(text, file=sys.stderr, flush=True),
+    )
+    if arguments.protocol is not None:
+        cases = [c.strip() for c in arguments.protocol.split(",") if c.strip()]
+        if not cases or any(c not in ("a", "b", "c") for c in cases):
+            raise InputError("--protocol", arguments.protocol, "a list of a, b, c")
+        results = validation_protocol(model, names, quantities, cases)
+    else:
+        if arguments.bridge is None:
+            raise InputError("--bridge", None, "s2 or s3 (or --protocol)")
+        fit_speeds = parse_speeds(arguments.on, "--on")
+        predict_bridge = arguments.predict_bridge or arguments.bridge
+        predict_speeds = (
+            () if arguments.predict is None else parse_speeds(arguments.predict, "--predict")
+        )
+        if predict_bridge == arguments.bridge and set(predict_speeds) & set(fit_speeds):
+            raise InputError(
+                "--predict", arguments.predict, "speeds not fitted (--on) on the same bridge"
+            )
+        dynamic = [q for q in quantities if q != "rbm"]
+        if arguments.measured is not None:
+            fit_rows = read_measured(arguments.measured, arguments.bridge, quantities, fit_speeds)
+        else:
+            fit_rows = measured_rows((arguments.bridge,), dynamic, fit_speeds)
+            if "rbm" in quantities:
+                fit_rows += measured_rows((arguments.bridge,), ("rbm",))
+        predict_rows = (
+            measured_rows((predict_bridge,), ("dlf", "ddf"), predict_speeds)
+            if predict_speeds
+            else []
+        )
+        results = [
+            calibrate(
+                model,
+                names,
+                fit_rows,
+                predict_rows,
+                start=starts,
+                bounds=bounds,
+                max_evaluations=arguments.max_evaluations,
+            )
+        ]
+    document: dict[str, Any] = {"calibrations": [r.as_dict() for r in results]}
+    if arguments.protocol is not None and "c" in cases:
+        document["leave_one_speed_out_percent"] = {
+            bridge: pooled(results, f"(c) {bridge}") for bridge in ("S2", "S3")
+        }
+    if out is not None:
+        write_calibration(out, document)
+    if arguments.json:
+        print(json.dumps(document, indent=1))
+        return 0
+    for result in results:
+        print_calibration(result)
+    if "leave_one_speed_out_percent" in document:
+        print("\n(c) leave one speed out, all speeds predicted once: mean absolute error (%)")
+        for tables in document["leave_one_speed_out_percent"].values():
+            for table, mae in tables.items():
+                print(
+                    f"  {table:9s} thesis {mae['thesis']:6.2f}  railbridge before "
+                    f"{mae['before']:6.2f}  after {mae['after']:6.2f}"
+                )
+    return 0
+
+
+def print_calibration(result: Any) -> None:
+    """The fitted parameters, correlations, warnings, and the rows with their errors."""
+    from railbridge.studies.calibrate import mean_absolute_errors
+    from railbridge.studies.calibrate_parameters import PARAMETERS
+
+    fitted = result.fitted
+    print(f"\n{result.name}")
+    print(
+        f"  fitted on {len(fitted.rows)} rows; {fitted.evaluations} evaluations; "
+        f"rms relative residual {fitted.rms_residual:.4f}"
+    )
+    for name, value, error in zip(fitted.names, fitted.values, fitted.standard_errors, strict=True):
+        print(f"  {name:16s} {value:10.4g} +/- {error:<10.3g} {PARAMETERS[name].unit}")
+    if len(fitted.names) > 1:
+        print(
+            "  correlation: "
+            + "; ".join(
+                f"{fitted.names[i]}/{fitted.names[j]} {fitted.correlation[i][j]:+.3f}"
+                for i in range(len(fitted.names))
+                for j in range(i + 1, len(fitted.names))
+            )
+        )
+    for line in fitted.warnings:
+        print(f"railbridge: warning: {line}", file=sys.stderr)
+    for title, rows in (("fitted rows", result.fitted_on), ("predicted rows", result.predicted)):
+        if not rows:
+            continue
+        print(
+            f"  {title}: {'row':24s} {'measured':>9s} {'thesis':>8s} {'before':>8s} {'after':>8s}"
+        )
+        for p in rows:
+            print(
+                f"  {'':{len(title) + 1}s} {p.row.label():24s} {p.measured:9.4f} "
+                f"{p.thesis:8.4f} {p.before:8.4f} {p.after:8.4f}"
+            )
+        for table, mae in mean_absolute_errors(rows).items():
+            print(
+                f"  {title} MAE (%) {table:9s} thesis {mae['thesis']:6.2f}  railbridge "
+                f"before {mae['before']:6.2f}  after {mae['after']:6.2f}"
+            )
+
+
+def write_calibration(folder: Path, document: dict[str, Any]) -> None:
+    """``calibration.json`` and ``predictions.csv`` (one row per fitted or predicted row)."""
+    path = folder / "calibration.json"
+    path.write_text(json.dumps(document, indent=1), encoding="utf-8")
+    print(f"wrote {path}", file=sys.stderr)
+    path = folder / "predictions.csv"
+    with path.open("w", newline="", encoding="utf-8") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(
+            ["calibration", "role", "row", "table", "measured", "thesis", "before", "after"]
+        )
+        for calibration in document["calibrations"]:
+            for role in ("fitted_on", "predicted"):
+                for p in calibration[role]:
+                    writer.writerow(
+                        [
+                            calibration["name"],
+                            role,
+                            p["row"],
+                            p["table"],
+                            p["measured"],
+                            p["thesis"],
+                            p["before"],
+                            p["after"],
+                        ]
+                    )
+    print(f"wrote {path}", file=sys.stderr)

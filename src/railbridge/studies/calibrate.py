@@ -1,0 +1,718 @@
+"""Calibrate the trestle model against the field measurements, and predict what was not fitted.
+
+The thesis (Chapter 5) only *compares* its model with the measured dynamic factors. Here the
+multi-span model of :mod:`railbridge.studies.trestle_effects` (lapped stringers on pile bents,
+test train 2) is *fitted*: chosen physical parameters are adjusted by bounded least squares
+(:func:`scipy.optimize.least_squares`) to chosen measured rows, and the fitted model then
+predicts rows it never saw (:func:`validation_protocol`).
+
+The measured rows (:func:`measured_rows`) are
+
+* Table 5.7A, ``L_d / L_crawl``: the largest wheel-rail load at midspan at a speed over the one
+  at 1 mph, per rail, at 10, 30 and 50 mph (the DLF);
+* Table 5.8A, ``D_d / D_crawl``: the same for the midspan displacement net of rigid-body
+  movement (the DDF);
+* Table 5.4, the rigid-body movement at midspan at crawl speed (the bents' settlement under
+  train 2), per rail, in mm.
+
+The ratios are taken from the values printed in Tables 5.7 and 5.8 (not the two-digit ratios
+of 5.7A / 5.8A), and so are the thesis's own predicted ratios beside them; NaN entries (a
+channel that did not work) are left out. The model's DLF and DDF are those of
+:func:`railbridge.results.factors.summarise` at the measured span's midspan (dynamic over the
+same model's quasi-static value, the crawl limit); its rigid-body movement is the largest
+quasi-static mean settlement of the measured span's two bents under train 2's static wheel
+loads (:func:`rigid_body_movement`).
+
+The parameters (:data:`PARAMETERS`) are physical and map onto the preset structure and the
+train by :func:`apply`. Residuals are relative, ``(model - measured) / measured``. The
+covariance of the fitted parameters is the Gauss–Newton one, ``(JᵀJ)⁻¹ s²`` with ``s²`` the
+residual variance (sum of squares over rows less parameters), and an identifiability warning
+is raised when two parameters correlate beyond :data:`CORRELATION_LIMIT` or the Jacobian is
+(numerically) rank-deficient: the data cannot separate them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+import numpy as np
+import scipy.optimize
+from numpy.typing import NDArray
+
+from railbridge.assembly.structure import build_structure, influence_line
+from railbridge.assembly.wheels import wheel_table
+from railbridge.errors import InputError
+from railbridge.model import THESIS_GRAVITY
+from railbridge.model.crossing import CrossingScenario
+from railbridge.model.structure import HINGE, Joint, Structure
+from railbridge.model.train import Train
+from railbridge.model.vehicle import Vehicle
+from railbridge.presets import load_train
+from railbridge.results.factors import summarise
+from railbridge.solve.crossing import simulate_crossing
+from railbridge.studies.calibrate_parameters import PARAMETERS, PROTOCOL_PARAMETERS
+from railbridge.studies.trestle_effects import MPH, variants
+from railbridge.thesis.field_tables import field_tables
+
+Array = NDArray[np.float64]
+ModelKind = Literal["pile", "track"]
+#: The two variants of :func:`railbridge.studies.trestle_effects.variants` that can be fitted:
+#: the trestle on its pile bents with rigid abutments and wheels on the chords, or the same
+#: with the rails over approach track (every bent a pile bent, a static start on the approach).
+MODELS: dict[str, str] = {"pile": "lapped, pile bents", "track": "+ approach track"}
+#: Above this absolute correlation the data are said not to separate two parameters.
+CORRELATION_LIMIT = 0.95
+#: Below this ratio of the least to the largest singular value of the column-scaled Jacobian
+#: it is taken as rank-deficient.
+RANK_TOLERANCE = 1e-6
+#: The speeds of the measured ratio rows (Tables 5.7A, 5.8A); 1 mph is the crawl reference.
+SPEEDS = (10, 30, 50)
+TRAIN = "uppal1990-test-train-2"
+TABLES = {"dlf": "5.7A", "ddf": "5.8A", "rbm": "5.4"}
+SIDES = ("left", "right")
+
+
+@dataclass(frozen=True)
+class Bridge:
+    """One test span: its label, trestle preset, the key of its rows in the field tables and
+    the index of the measured span in the trestle."""
+
+    label: str
+    preset: str
+    table_key: str
+    predicted_key: str
+    span: int
+
+
+BRIDGES: dict[str, Bridge] = {
+    "s2": Bridge("S2", "uppal1990-open-deck-trestle", "uppal1990-open-deck-s2", "predicted_s2", 1),
+    "s3": Bridge(
+        "S3", "uppal1990-ballast-deck-trestle", "uppal1990-ballast-deck-s3", "predicted_s3", 1
+    ),
+}
+
+
+def check_parameters(names: Sequence[str], model: str) -> None:
+    """Refuse, in one line naming ``--fit``, an unknown or repeated parameter, or one the
+    model does not have."""
+    if not names:
+        raise InputError("--fit", list(names), f"one or more of {', '.join(PARAMETERS)}")
+    for name in names:
+        if name not in PARAMETERS:
+            raise InputError("--fit", name, f"one of {', '.join(PARAMETERS)}")
+        if name == "track_modulus" and model != "track":
+            raise InputError(
+                "--fit", name, "a parameter of the model (track_modulus: --model track)"
+            )
+    if len(set(names)) != len(names):
+        raise InputError("--fit", list(names), "each parameter once")
+
+
+def defaults() -> dict[str, float]:
+    """Every parameter at its preset value."""
+    return {name: p.default for name, p in PARAMETERS.items()}
+
+
+def apply(
+    structure: Structure, train: Train, values: Mapping[str, float]
+) -> tuple[Structure, Train]:
+    """``structure`` and ``train`` with the parameters ``values`` (missing: preset values)."""
+    full = defaults() | dict(values)
+    bent = full["bent_stiffness"]
+    supports = tuple(
+        replace(s, stiffness=s.stiffness * bent) if s.kind == "pile-bent" else s
+        for s in structure.supports
+    )
+    mean_span = structure.length / len(structure.spans)
+    chords = []
+    for chord in structure.chords:
+        lines = []
+        for line in chord.lines:
+            rigidity = tuple(value * full["chord_ei"] for value in line.flexural_rigidity)
+            joint_stiffness = full["continuity"] * sum(rigidity) / len(rigidity) / mean_span
+            joints = tuple(
+                Joint("spring", joint_stiffness)
+                if joint == HINGE and joint_stiffness > 0.0
+                else joint
+                for joint in line.joints
+            )
+            lines.append(replace(line, flexural_rigidity=rigidity, joints=joints))
+        chords.append(replace(chord, lines=tuple(lines)))
+    track = structure.track
+    if track is not None:
+        modulus = track.approach_modulus
+        track = replace(
+            track,
+            approach_modulus=(
+                modulus[0] * full["track_modulus"],
+                modulus[1] * full["track_modulus"],
+            ),
+        )
+    fitted = replace(
+        structure,
+        supports=supports,
+        chords=(chords[0], chords[1]),
+        damping_ratio=min(structure.damping_ratio * full["damping"], 0.95),
+        track=track,
+    )
+    zeta = full["vehicle_damping"]
+    vehicles = tuple(
+        replace(
+            v,
+            wheel_damping=2.0 * zeta * math.sqrt(v.wheel_stiffness * v.sprung_mass_per_wheel),
+        )
+        if isinstance(v, Vehicle)
+        else v
+        for v in train.vehicles
+    )
+    return fitted, replace(train, vehicles=vehicles)
+
+
+@dataclass(frozen=True)
+class Row:
+    """One measured quantity: bridge key, quantity (``dlf``, ``ddf`` or ``rbm``), rail side
+    and speed (mph; 1 for the crawl-speed rigid-body movement)."""
+
+    bridge: str
+    quantity: str
+    side: str
+    speed: int
+
+    @property
+    def table(self) -> str:
+        """The thesis table the row comes from."""
+        return TABLES[self.quantity]
+
+    def label(self) -> str:
+        """E.g. ``S2 DDF left 50 mph``."""
+        return f"{BRIDGES[self.bridge].label} {self.quantity.upper()} {self.side} {self.speed} mph"
+
+
+@dataclass(frozen=True)
+class Measured:
+    """A row's measured value and the thesis's prediction of it (NaN: none)."""
+
+    row: Row
+    measured: float
+    thesis: float
+
+
+def measured_rows(
+    bridges: Sequence[str] = ("s2", "s3"),
+    quantities: Sequence[str] = ("dlf", "ddf"),
+    speeds: Sequence[int] = SPEEDS,
+) -> list[Measured]:
+    """The measured rows (module docstring) that exist (no NaN), with the thesis's values."""
+    data = field_tables()
+    found = []
+    for key in bridges:
+        bridge = BRIDGES[key]
+        for quantity in quantities:
+            if quantity == "rbm":
+                crawl = data["table_5_4"]["rows"][0]
+                offset = 1 if key == "s3" else 4
+                for index, side in enumerate(SIDES):
+                    row = Row(key, "rbm", side, 1)
+                    found.append(Measured(row, float(crawl[offset + index]) * 1e-3, math.nan))
+                continue
+            block = data["table_5_7" if quantity == "dlf" else "table_5_8"]
+            measured = {int(r[0]): r for r in block[bridge.table_key]}
+            thesis = {int(r[0]): r for r in block[bridge.predicted_key]}
+            for speed in speeds:
+                for index, side in enumerate(SIDES):
+                    value = measured[speed][1 + index] / measured[1][1 + index]
+                    if math.isnan(value):
+                        continue
+                    predicted = thesis[speed][1 + index] / thesis[1][1 + index]
+                    found.append(Measured(Row(key, quantity, side, speed), value, predicted))
+    return found
+
+
+def parse_speeds(text: str, field_name: str) -> tuple[int, ...]:
+    """``"10,30 mph"`` -> ``(10, 30)``; refuses a speed that has no measured row."""
+    body = text.strip()
+    if body.endswith("mph"):
+        body = body[:-3]
+    try:
+        speeds = tuple(int(float(part)) for part in body.split(",") if part.strip())
+    except ValueError:
+        raise InputError(field_name, text, 'speeds in mph, e.g. "10,30 mph"') from None
+    if not speeds or any(s not in SPEEDS for s in speeds):
+        raise InputError(field_name, text, f"speeds of the measured rows: {SPEEDS} mph")
+    return speeds
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    """How the model is run: the variant (:data:`MODELS`) and the time step (s)."""
+
+    model: ModelKind = "pile"
+    time_step: float = 1e-3
+
+
+@dataclass
+class TrestleModel:
+    """The trestle model of the measured rows, its evaluations cached (same parameters, same
+    result): a fit's Jacobian and the protocol's repeated fits reuse them."""
+
+    options: ModelOptions = field(default_factory=ModelOptions)
+    progress: Callable[[str], None] | None = None
+    cache: dict[tuple[object, ...], tuple[float, ...]] = field(default_factory=dict)
+    runs: int = 0
+
+    def _built(self, bridge: str, values: Mapping[str, float]) -> tuple[Structure, Train]:
+        structure = variants(BRIDGES[bridge].preset)[MODELS[self.options.model]]
+        return apply(structure, load_train(TRAIN), values)
+
+    def _key(self, bridge: str, values: Mapping[str, float], what: object) -> tuple[object, ...]:
+        full = defaults() | dict(values)
+        return (bridge, tuple(sorted(full.items())), what, self.options)
+
+    def factors(self, bridge: str, values: Mapping[str, float], speed: int) -> tuple[float, ...]:
+        """``(DDF left, DDF right, DLF left, DLF right)`` at ``speed`` mph."""
+        key = self._key(bridge, values, speed)
+        if key not in self.cache:
+            structure, train = self._built(bridge, values)
+            scenario = CrossingScenario(
+                structure,
+                train,
+                speed * MPH,
+                time_step=self.options.time_step,
+                gravity=THESIS_GRAVITY,
+                initial="static" if structure.track is not None else "rest",
+            )
+            span = summarise(simulate_crossing(scenario)).spans[BRIDGES[bridge].span]
+            self.cache[key] = (*span.ddf, *span.dlf)
+            self.runs += 1
+            if self.progress is not None:
+                shown = ", ".join(f"{k} {v:.4g}" for k, v in values.items())
+                self.progress(f"run {self.runs}: {BRIDGES[bridge].label} {speed} mph ({shown})")
+        return self.cache[key]
+
+    def rigid_body_movement(self, bridge: str, values: Mapping[str, float]) -> tuple[float, ...]:
+        """The crawl-speed rigid-body movement (m) per chord (:func:`rigid_body_movement`)."""
+        key = self._key(bridge, values, "rbm")
+        if key not in self.cache:
+            structure, train = self._built(bridge, values)
+            self.cache[key] = rigid_body_movement(structure, train, BRIDGES[bridge].span)
+        return self.cache[key]
+
+    def value(self, row: Row, values: Mapping[str, float]) -> float:
+        """The model's value of ``row``."""
+        side = SIDES.index(row.side)
+        if row.quantity == "rbm":
+            return self.rigid_body_movement(row.bridge, values)[side]
+        ddf_dlf = self.factors(row.bridge, values, row.speed)
+        return ddf_dlf[side if row.quantity == "ddf" else 2 + side]
+
+
+def rigid_body_movement(structure: Structure, train: Train, span: int) -> tuple[float, float]:
+    """The largest quasi-static mean settlement of the two supports of ``span`` (0-based) per
+    chord, as train 2's static wheel loads (g of the thesis) roll over both rails: what the
+    LVDTs at midspan read as rigid-body movement at crawl speed (Table 5.4)."""
+    system = build_structure(structure)
+    wheels = wheel_table(train)
+    loads = np.asarray(wheels.static_loads(THESIS_GRAVITY))
+    ends = structure.support_positions[span : span + 2]
+    fronts = np.linspace(-1.0, structure.length + train.length + 1.0, 1201)
+    result = []
+    for chord in (1, 2):
+        settlement = np.zeros(fronts.size)
+        for rail in (1, 2):
+            chosen = wheels.rail == rail
+            positions = fronts[:, None] - wheels.distance[chosen][None, :]
+            inside = (positions >= 0.0) & (positions <= structure.length)
+            for end in ends:
+                clipped = np.clip(positions.ravel(), 0.0, structure.length)
+                line = influence_line(system, end, "deflection", clipped, rail, chord)
+                line = np.where(inside.ravel(), line, 0.0).reshape(positions.shape)
+                settlement += 0.5 * np.sum(line * loads[chosen][None, :], axis=1)
+        result.append(float(np.max(settlement)))
+    return result[0], result[1]
+
+
+@dataclass(frozen=True)
+class Fit:
+    """The outcome of :func:`fit`.
+
+    ``standard_errors`` and ``correlation`` are NaN where they cannot be estimated (as many
+    rows as parameters, or a rank-deficient Jacobian)."""
+
+    names: tuple[str, ...]
+    start: tuple[float, ...]
+    values: tuple[float, ...]
+    standard_errors: tuple[float, ...]
+    correlation: tuple[tuple[float, ...], ...]
+    rows: tuple[Row, ...]
+    residuals: tuple[float, ...]
+    rms_residual: float
+    evaluations: int
+    message: str
+    warnings: tuple[str, ...]
+
+    @property
+    def parameters(self) -> dict[str, float]:
+        """The fitted values by name."""
+        return dict(zip(self.names, self.values, strict=True))
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready (NaN as None)."""
+
+        def clean(x: float) -> float | None:
+            return None if math.isnan(x) else x
+
+        return {
+            "parameters": [
+                {
+                    "name": name,
+                    "unit": PARAMETERS[name].unit if name in PARAMETERS else "",
+                    "start": start,
+                    "value": value,
+                    "standard_error": clean(error),
+                }
+                for name, start, value, error in zip(
+                    self.names, self.start, self.values, self.standard_errors, strict=True
+                )
+            ],
+            "correlation": [[clean(c) for c in line] for line in self.correlation],
+            "rows": [row.label() for row in self.rows],
+            "residuals": list(self.residuals),
+            "rms_residual": self.rms_residual,
+            "evaluations": self.evaluations,
+            "message": self.message,
+            "warnings": list(self.warnings),
+        }
+
+
+def check_start(
+    names: Sequence[str], start: Mapping[str, float], bounds: Mapping[str, tuple[float, float]]
+) -> None:
+    """Refuse bounds that are not ordered or that exclude the start, naming ``--bounds``."""
+    for name in names:
+        low, high = bounds[name]
+        if not (math.isfinite(low) and math.isfinite(high) and low < high):
+            raise InputError(f"--bounds {name}", f"{low:g}:{high:g}", "finite, lower < upper")
+        if not low <= start[name] <= high:
+            raise InputError(
+                f"--bounds {name}",
+                f"{low:g}:{high:g}",
+                f"bounds that include the start value {start[name]:g}",
+            )
+
+
+def fit(
+    evaluate: Callable[[Mapping[str, float], Row], float],
+    data: Sequence[Measured],
+    names: Sequence[str],
+    start: Mapping[str, float],
+    bounds: Mapping[str, tuple[float, float]],
+    fixed: Mapping[str, float] | None = None,
+    max_evaluations: int = 40,
+    relative_step: float = 0.02,
+) -> Fit:
+    """Bounded least squares of the relative residuals ``(model - measured) / measured``.
+
+    ``evaluate(values, row)`` gives the model's value of ``row`` with the parameters
+    ``values`` (the fitted ``names`` and the ``fixed`` ones). The Jacobian is a forward
+    difference with steps of ``relative_step`` of each parameter's value (or of its bound
+    interval near zero): the model's peaks are sampled at discrete times and change in steps
+    of ~1e-4, which a smaller step would differentiate. Standard errors and correlations come
+    from ``(JᵀJ)⁻¹ s²`` at the optimum; warnings name parameters the data cannot separate, a
+    rank-deficient Jacobian and parameters that end on a bound.
+    """
+    check_start(names, start, bounds)
+    fixed = dict(fixed or {})
+    low = np.array([bounds[n][0] for n in names])
+    high = np.array([bounds[n][1] for n in names])
+    x0 = np.array([start[n] for n in names], dtype=float)
+    measured = np.array([d.measured for d in data])
+    rows = tuple(d.row for d in data)
+    scale = np.maximum(np.abs(x0), 0.05 * (high - low))
+
+    def values_of(x: Array) -> dict[str, float]:
+        return fixed | {n: float(v) for n, v in zip(names, x, strict=True)}
+
+    def residuals(x: Array) -> Array:
+        values = values_of(x)
+        model = np.array([evaluate(values, row) for row in rows])
+        return np.asarray(model / measured - 1.0, dtype=float)
+
+    def jacobian(x: Array) -> Array:
+        base = residuals(x)
+        columns = []
+        for index in range(x.size):
+            step = relative_step * scale[index]
+            shifted = x.copy()
+            # Step inward from an upper bound.
+            shifted[index] = x[index] + step if x[index] + step <= high[index] else x[index] - step
+            columns.append((residuals(shifted) - base) / (shifted[index] - x[index]))
+        return np.column_stack(columns)
+
+    result = scipy.optimize.least_squares(
+        residuals,
+        x0,
+        jac=jacobian,
+        bounds=(low, high),
+        x_scale=scale,
+        max_nfev=max_evaluations,
+        xtol=1e-4,
+        ftol=1e-6,
+    )
+    x = np.asarray(result.x, dtype=float)
+    final = np.asarray(result.fun, dtype=float)
+    matrix = jacobian(x)
+    errors, correlation, warnings = covariance(matrix, final, list(names))
+    for index, name in enumerate(names):
+        span = high[index] - low[index]
+        if x[index] - low[index] < 1e-3 * span or high[index] - x[index] < 1e-3 * span:
+            warnings.append(
+                f"{name} ended on a bound ({x[index]:.4g}; bounds {low[index]:g}-{high[index]:g}):"
+                " its uncertainty is not meaningful; the data push it past the bound"
+            )
+    return Fit(
+        names=tuple(names),
+        start=tuple(float(v) for v in x0),
+        values=tuple(float(v) for v in x),
+        standard_errors=tuple(float(v) for v in errors),
+        correlation=tuple(tuple(float(c) for c in line) for line in correlation),
+        rows=rows,
+        residuals=tuple(float(v) for v in final),
+        rms_residual=float(np.sqrt(np.mean(final**2))),
+        evaluations=int(result.nfev),
+        message=str(result.message),
+        warnings=tuple(warnings),
+    )
+
+
+def covariance(
+    jacobian: Array, residuals: Array, names: list[str]
+) -> tuple[Array, Array, list[str]]:
+    """Standard errors and correlation matrix of least-squares parameters from the Jacobian
+    ``J`` and residuals at the optimum: ``cov = (JᵀJ)⁻¹ s²``, ``s² = Σr² / (m - n)``; with the
+    identifiability warnings."""
+    rows, count = jacobian.shape
+    warnings: list[str] = []
+    nan = np.full(count, np.nan)
+    nan_matrix = np.full((count, count), np.nan)
+    norms = np.linalg.norm(jacobian, axis=0)
+    for name, norm in zip(names, norms, strict=True):
+        if norm == 0.0:
+            warnings.append(f"{name}: the chosen rows do not depend on it (zero sensitivity)")
+    if rows <= count:
+        warnings.append(
+            f"{rows} rows for {count} parameters: no residual variance, no uncertainties"
+        )
+        return nan, nan_matrix, warnings
+    scaled = jacobian / np.where(norms > 0.0, norms, 1.0)
+    singular = np.linalg.svd(scaled, compute_uv=False)
+    if np.any(norms == 0.0) or singular[-1] < RANK_TOLERANCE * singular[0]:
+        warnings.append(
+            "the Jacobian is rank-deficient: the chosen rows cannot determine all of "
+            f"{', '.join(names)} (singular values {', '.join(f'{s:.2g}' for s in singular)})"
+        )
+        return nan, nan_matrix, warnings
+    variance = float(residuals @ residuals) / (rows - count)
+    inverse = np.linalg.inv(scaled.T @ scaled) / np.outer(norms, norms)
+    cov = inverse * variance
+    errors = np.sqrt(np.diag(cov))
+    correlation = cov / np.outer(errors, errors)
+    for i in range(count):
+        for j in range(i + 1, count):
+            if abs(correlation[i, j]) > CORRELATION_LIMIT:
+                warnings.append(
+                    f"the data cannot separate {names[i]} and {names[j]} "
+                    f"(correlation {correlation[i, j]:+.3f}): only a combination is identified"
+                )
+    return errors, correlation, warnings
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """One row: measured, the thesis's prediction, railbridge's before (preset parameters)
+    and after calibration."""
+
+    row: Row
+    measured: float
+    thesis: float
+    before: float
+    after: float
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready (NaN as None)."""
+        return {
+            "row": self.row.label(),
+            "table": self.row.table,
+            **{
+                key: (None if math.isnan(value) else value)
+                for key, value in (
+                    ("measured", self.measured),
+                    ("thesis", self.thesis),
+                    ("before", self.before),
+                    ("after", self.after),
+                )
+            },
+        }
+
+
+def mean_absolute_errors(predictions: Sequence[Prediction]) -> dict[str, dict[str, float]]:
+    """Per bridge and table (``"S2 5.8A"``): the mean absolute relative error (%) of the
+    thesis, railbridge before and after over ``predictions`` (NaN: no value)."""
+    groups: dict[str, list[Prediction]] = {}
+    for p in predictions:
+        groups.setdefault(f"{BRIDGES[p.row.bridge].label} {p.row.table}", []).append(p)
+    result = {}
+    for key, group in sorted(groups.items()):
+        result[key] = {
+            which: float(
+                100.0 * np.mean([abs(getattr(p, which) / p.measured - 1.0) for p in group])
+            )
+            for which in ("thesis", "before", "after")
+        }
+    return result
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """A fit on some rows and the predictions of others (:func:`calibrate`)."""
+
+    name: str
+    fitted: Fit
+    fitted_on: tuple[Prediction, ...]
+    predicted: tuple[Prediction, ...]
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready."""
+        return {
+            "name": self.name,
+            "fit": self.fitted.as_dict(),
+            "fitted_on": [p.as_dict() for p in self.fitted_on],
+            "predicted": [p.as_dict() for p in self.predicted],
+            "mae_fitted_on_percent": mean_absolute_errors(self.fitted_on),
+            "mae_predicted_percent": mean_absolute_errors(self.predicted),
+        }
+
+
+def calibrate(
+    model: TrestleModel,
+    names: Sequence[str],
+    fit_rows: Sequence[Measured],
+    predict_rows: Sequence[Measured],
+    start: Mapping[str, float] | None = None,
+    bounds: Mapping[str, tuple[float, float]] | None = None,
+    name: str = "calibration",
+    max_evaluations: int = 40,
+) -> Calibration:
+    """Fit ``names`` to ``fit_rows`` with ``model``, then predict ``predict_rows`` with the
+    fitted values (the parameters are the same scales on each bridge's preset, so a fit on
+    one bridge predicts the other changing only what its preset holds from its own
+    measurements: spans, deck, calibration stiffness, bents sized to its rigid-body
+    movement, damping)."""
+    check_parameters(names, model.options.model)
+    first = defaults() | dict(start or {})
+    limits = {n: (PARAMETERS[n].lower, PARAMETERS[n].upper) for n in names} | dict(bounds or {})
+    fitted = fit(
+        lambda values, row: model.value(row, values),
+        fit_rows,
+        names,
+        first,
+        limits,
+        fixed={k: v for k, v in first.items() if k not in names},
+        max_evaluations=max_evaluations,
+    )
+    after = first | fitted.parameters
+
+    def rows(data: Sequence[Measured]) -> tuple[Prediction, ...]:
+        return tuple(
+            Prediction(
+                d.row, d.measured, d.thesis, model.value(d.row, first), model.value(d.row, after)
+            )
+            for d in data
+        )
+
+    return Calibration(name, fitted, rows(fit_rows), rows(predict_rows))
+
+
+#: The quantities the validation protocol fits.
+PROTOCOL_QUANTITIES = ("dlf", "ddf", "rbm")
+
+
+def validation_protocol(
+    model: TrestleModel,
+    names: Sequence[str] = PROTOCOL_PARAMETERS,
+    quantities: Sequence[str] = PROTOCOL_QUANTITIES,
+    cases: Sequence[str] = ("a", "b", "c"),
+    progress: Callable[[str], None] | None = None,
+) -> list[Calibration]:
+    """The protocol of the issue, each fit on rows that exclude the predicted ones:
+
+    (a) per bridge, fit on 10 and 30 mph, predict 50 mph;
+    (b) fit on S3 (all speeds), predict S2 (all speeds);
+    (c) per bridge, leave one speed out: fit on the other two, predict it.
+
+    The crawl-speed rigid-body movement (``rbm``, Table 5.4), when among ``quantities``, is
+    always in the fit (it is a static measurement, not a prediction of speed)."""
+    dynamic = [q for q in quantities if q != "rbm"]
+    static = [q for q in quantities if q == "rbm"]
+    results = []
+
+    def run(
+        label: str,
+        bridge_fit: str,
+        fit_speeds: Sequence[int],
+        bridge_predict: str,
+        predict_speeds: Sequence[int],
+    ) -> None:
+        if progress is not None:
+            progress(f"protocol {label}")
+        fit_rows = measured_rows((bridge_fit,), dynamic, fit_speeds) + measured_rows(
+            (bridge_fit,), static
+        )
+        predict_rows = measured_rows((bridge_predict,), ("dlf", "ddf"), predict_speeds)
+        results.append(calibrate(model, names, fit_rows, predict_rows, name=label))
+
+    for case in cases:
+        if case == "a":
+            for bridge in ("s3", "s2"):
+                run(
+                    f"(a) {BRIDGES[bridge].label}: fit 10, 30 mph; predict 50 mph",
+                    bridge,
+                    (10, 30),
+                    bridge,
+                    (50,),
+                )
+        elif case == "b":
+            run("(b) fit S3 10, 30, 50 mph; predict S2", "s3", SPEEDS, "s2", SPEEDS)
+        elif case == "c":
+            for bridge in ("s3", "s2"):
+                for left_out in SPEEDS:
+                    kept = tuple(s for s in SPEEDS if s != left_out)
+                    run(
+                        f"(c) {BRIDGES[bridge].label}: leave {left_out} mph out",
+                        bridge,
+                        kept,
+                        bridge,
+                        (left_out,),
+                    )
+        else:
+            raise InputError("--protocol", case, "a, b or c")
+    return results
+
+
+def pooled(calibrations: Sequence[Calibration], prefix: str) -> dict[str, dict[str, float]]:
+    """The mean absolute errors over the predicted rows of every calibration whose name
+    starts with ``prefix`` (leave-one-speed-out: each speed predicted once)."""
+    rows = [p for c in calibrations if c.name.startswith(prefix) for p in c.predicted]
+    return mean_absolute_errors(rows)
+
+
+if __name__ == "__main__":
+    import json
+    import sys
+
+    chosen = tuple(sys.argv[1:]) or ("a", "b", "c")
+    trestle = TrestleModel(progress=lambda text: print(text, file=sys.stderr, flush=True))
+    done = validation_protocol(trestle, cases=chosen)
+    print(json.dumps([c.as_dict() for c in done], indent=1))
