@@ -1,0 +1,188 @@
+"""The least-squares core of ``railbridge field calibrate`` on models whose answer is known.
+
+The models here are closed forms, so that the fit, its Gauss–Newton uncertainties and the
+identifiability warnings can be checked exactly and fast; the trestle model itself is
+calibrated back to known parameters in ``tests/regression/test_calibrate_synthetic.py``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pytest
+
+from railbridge.errors import InputError
+from railbridge.studies.calibrate import (
+    Measured,
+    Prediction,
+    Row,
+    apply,
+    check_parameters,
+    fit,
+    mean_absolute_errors,
+    measured_rows,
+    parse_speeds,
+)
+
+ROWS = [Row("s2", "ddf", side, speed) for speed in (10, 30, 50) for side in ("left", "right")]
+SPEED = {row: row.speed / 50.0 + (0.01 if row.side == "right" else 0.0) for row in ROWS}
+
+
+def exponential(values: Mapping[str, float], row: Row) -> float:
+    """``a exp(-b s)``: smooth and nonlinear in ``b``."""
+    return values["a"] * float(np.exp(-values["b"] * SPEED[row]))
+
+
+def synthetic(noise: float, seed: int) -> list[Measured]:
+    truth = {"a": 1.3, "b": 0.4}
+    rng = np.random.default_rng(seed)
+    return [
+        Measured(row, exponential(truth, row) * (1.0 + noise * rng.standard_normal()), np.nan)
+        for row in ROWS
+    ]
+
+
+def test_noise_free_data_are_fitted_exactly() -> None:
+    """Without noise the optimum is the truth (a = 1.3, b = 0.4 by construction); 1e-4 is
+    the fit's xtol."""
+    result = fit(
+        exponential,
+        synthetic(0.0, 0),
+        ["a", "b"],
+        {"a": 1.0, "b": 0.1},
+        {"a": (0.1, 5.0), "b": (0.0, 2.0)},
+    )
+    assert result.parameters["a"] == pytest.approx(1.3, rel=1e-4)
+    assert result.parameters["b"] == pytest.approx(0.4, rel=1e-3)
+    assert result.rms_residual < 1e-6
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_noisy_data_give_the_truth_within_three_standard_errors(seed: int) -> None:
+    """1 % noise, seeded: the truth lies within 3 reported standard errors (a 3-sigma band
+    misses 0.3 % of fits for a linearised model, so five seeds all inside is expected)."""
+    result = fit(
+        exponential,
+        synthetic(0.01, seed),
+        ["a", "b"],
+        {"a": 1.0, "b": 0.1},
+        {"a": (0.1, 5.0), "b": (0.0, 2.0)},
+    )
+    for name, truth in (("a", 1.3), ("b", 0.4)):
+        index = result.names.index(name)
+        assert abs(result.values[index] - truth) < 3.0 * result.standard_errors[index]
+    assert 0.0 < result.standard_errors[0] < 0.05  # 1 % noise on 6 rows: about 1 % of a
+
+
+def test_standard_errors_are_those_of_linear_least_squares() -> None:
+    """For a model linear in its parameters the Gauss–Newton covariance is exact: a straight
+    line ``p + q s`` fitted with relative residuals is weighted least squares with weights
+    ``1/y``; its covariance ``s² (XᵀWX)⁻¹`` is computed here independently (to 1e-6, the
+    forward-difference Jacobian of a linear model being exact to round-off)."""
+
+    def line(values: Mapping[str, float], row: Row) -> float:
+        return values["p"] + values["q"] * SPEED[row]
+
+    rng = np.random.default_rng(7)
+    data = [Measured(r, 1.0 + 0.2 * SPEED[r] + 0.01 * rng.standard_normal(), np.nan) for r in ROWS]
+    result = fit(line, data, ["p", "q"], {"p": 1.0, "q": 0.0}, {"p": (0.0, 3.0), "q": (-1.0, 1.0)})
+    y = np.array([d.measured for d in data])
+    x = np.column_stack([np.ones(len(ROWS)), [SPEED[r] for r in ROWS]]) / y[:, None]
+    coefficients, *_ = np.linalg.lstsq(x, np.ones(len(ROWS)), rcond=None)
+    residual = x @ coefficients - 1.0
+    cov = np.linalg.inv(x.T @ x) * (residual @ residual) / (len(ROWS) - 2)
+    assert result.values == pytest.approx(tuple(coefficients), rel=1e-5)
+    assert result.standard_errors == pytest.approx(tuple(np.sqrt(np.diag(cov))), rel=1e-4)
+
+
+def test_parameters_only_in_a_product_are_flagged() -> None:
+    """``a b exp(-s)``: only the product is identified, so the Jacobian's columns are
+    parallel: a rank-deficiency warning, no uncertainties."""
+
+    def product(values: Mapping[str, float], row: Row) -> float:
+        return values["a"] * values["b"] * float(np.exp(-SPEED[row]))
+
+    data = [Measured(r, 0.9 * np.exp(-SPEED[r]), np.nan) for r in ROWS]
+    result = fit(product, data, ["a", "b"], {"a": 1.0, "b": 1.0}, {"a": (0.1, 5), "b": (0.1, 5)})
+    assert any("rank-deficient" in w or "cannot separate" in w for w in result.warnings)
+    assert result.parameters["a"] * result.parameters["b"] == pytest.approx(0.9, rel=1e-4)
+
+
+def test_a_parameter_the_rows_do_not_depend_on_is_flagged() -> None:
+    def only_a(values: Mapping[str, float], row: Row) -> float:
+        return values["a"] * (1.0 + SPEED[row])
+
+    data = [Measured(r, 1.1 * (1.0 + SPEED[r]), np.nan) for r in ROWS]
+    result = fit(only_a, data, ["a", "b"], {"a": 1.0, "b": 1.0}, {"a": (0.1, 5), "b": (0.1, 5)})
+    assert any("b: the chosen rows do not depend on it" in w for w in result.warnings)
+
+
+def test_bounds_that_exclude_the_start_are_refused() -> None:
+    with pytest.raises(InputError, match="bounds that include the start value 1"):
+        fit(exponential, synthetic(0.0, 0), ["a"], {"a": 1.0, "b": 0.4}, {"a": (2.0, 3.0)})
+
+
+def test_bad_parameter_and_speed_names_are_refused() -> None:
+    with pytest.raises(InputError, match="--fit"):
+        check_parameters(["stiffness"], "pile")
+    with pytest.raises(InputError, match="--model track"):
+        check_parameters(["track_modulus"], "pile")
+    with pytest.raises(InputError, match="--on"):
+        parse_speeds("20 mph", "--on")
+    assert parse_speeds("10,30 mph", "--on") == (10, 30)
+
+
+def test_measured_rows_are_the_printed_ratios() -> None:
+    """The S2 right-rail DDF at 50 mph is 6.07 / 3.86 of Table 5.8 (Table 5.8A: 1.57); the
+    thesis's own prediction beside it 5.22 / 4.42 (1.18); the S3 right-rail DLF at 10 mph is
+    "-" in Table 5.7 and left out."""
+    rows = {d.row: d for d in measured_rows()}
+    ddf = rows[Row("s2", "ddf", "right", 50)]
+    assert ddf.measured == pytest.approx(6.07 / 3.86, rel=1e-12)
+    assert ddf.thesis == pytest.approx(5.22 / 4.42, rel=1e-12)
+    assert Row("s3", "dlf", "right", 10) not in rows
+    assert len(rows) == 23  # 2 bridges x 2 quantities x 3 speeds x 2 rails, less that one
+
+
+def test_thesis_errors_are_those_the_issue_quotes() -> None:
+    """Tracker issue 14 quotes the thesis's mean absolute errors over Tables 5.7A / 5.8A:
+    7.0 / 6.4 % on S3 and 12.6 / 12.0 % on S2 (to the 0.05 % of their one decimal)."""
+    errors = mean_absolute_errors(
+        [Prediction(d.row, d.measured, d.thesis, d.thesis, d.thesis) for d in measured_rows()]
+    )
+    quoted = {"S3 5.7A": 7.0, "S3 5.8A": 6.4, "S2 5.7A": 12.6, "S2 5.8A": 12.0}
+    for table, value in quoted.items():
+        assert errors[table]["thesis"] == pytest.approx(value, abs=0.05)
+
+
+def test_parameters_map_onto_the_structure_and_train() -> None:
+    """Each parameter changes what its documentation says, by exactly its factor."""
+    from railbridge.presets import load_train
+    from railbridge.presets.structures import load_structure
+
+    structure = load_structure("uppal1990-open-deck-trestle")
+    train = load_train("uppal1990-test-train-2")
+    changed, damped = apply(
+        structure,
+        train,
+        {
+            "bent_stiffness": 0.5,
+            "damping": 2.0,
+            "chord_ei": 1.5,
+            "continuity": 1.0,
+            "vehicle_damping": 0.1,
+        },
+    )
+    assert changed.supports[1].stiffness == pytest.approx(0.5 * structure.supports[1].stiffness)
+    assert changed.damping_ratio == pytest.approx(2.0 * structure.damping_ratio)
+    line, old = changed.chords[0].lines[0], structure.chords[0].lines[0]
+    assert line.flexural_rigidity[0] == pytest.approx(1.5 * old.flexural_rigidity[0])
+    hinged = [j for j, o in zip(line.joints, old.joints, strict=True) if o.kind == "hinge"]
+    assert hinged and all(j.kind == "spring" for j in hinged)
+    car = damped.vehicles[0]
+    assert car.wheel_damping == pytest.approx(
+        0.2 * np.sqrt(car.wheel_stiffness * car.sprung_mass_per_wheel)
+    )
+    same, _ = apply(structure, train, {})
+    assert same == structure
