@@ -574,6 +574,14 @@ def mean_absolute_errors(predictions: Sequence[Prediction]) -> dict[str, dict[st
     return result
 
 
+def _json_errors(predictions: Sequence[Prediction]) -> dict[str, dict[str, float | None]]:
+    """:func:`mean_absolute_errors` with NaN (no thesis value) as None."""
+    return {
+        table: {k: (None if math.isnan(v) else v) for k, v in errors.items()}
+        for table, errors in mean_absolute_errors(predictions).items()
+    }
+
+
 @dataclass(frozen=True)
 class Calibration:
     """A fit on some rows and the predictions of others (:func:`calibrate`)."""
@@ -590,8 +598,8 @@ class Calibration:
             "fit": self.fitted.as_dict(),
             "fitted_on": [p.as_dict() for p in self.fitted_on],
             "predicted": [p.as_dict() for p in self.predicted],
-            "mae_fitted_on_percent": mean_absolute_errors(self.fitted_on),
-            "mae_predicted_percent": mean_absolute_errors(self.predicted),
+            "mae_fitted_on_percent": _json_errors(self.fitted_on),
+            "mae_predicted_percent": _json_errors(self.predicted),
         }
 
 
