@@ -653,6 +653,8 @@ def validation_protocol(
     quantities: Sequence[str] = PROTOCOL_QUANTITIES,
     cases: Sequence[str] = ("a", "b", "c"),
     progress: Callable[[str], None] | None = None,
+    start: Mapping[str, float] | None = None,
+    bounds: Mapping[str, tuple[float, float]] | None = None,
 ) -> list[Calibration]:
     """The protocol of the issue, each fit on rows that exclude the predicted ones:
 
@@ -679,7 +681,7 @@ def validation_protocol(
             (bridge_fit,), static
         )
         predict_rows = measured_rows((bridge_predict,), ("dlf", "ddf"), predict_speeds)
-        results.append(calibrate(model, names, fit_rows, predict_rows, name=label))
+        results.append(calibrate(model, names, fit_rows, predict_rows, start, bounds, name=label))
 
     for case in cases:
         if case == "a":
