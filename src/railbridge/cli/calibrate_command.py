@@ -179,7 +179,9 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         cases = [c.strip() for c in arguments.protocol.split(",") if c.strip()]
         if not cases or any(c not in ("a", "b", "c") for c in cases):
             raise InputError("--protocol", arguments.protocol, "a list of a, b, c")
-        results = validation_protocol(model, names, quantities, cases, None, starts, bounds)
+        results = validation_protocol(
+            model, names, quantities, cases, None, starts, bounds, arguments.max_evaluations
+        )
     else:
         if arguments.bridge is None:
             raise InputError("--bridge", None, "s2 or s3 (or --protocol)")

@@ -655,6 +655,7 @@ def validation_protocol(
     progress: Callable[[str], None] | None = None,
     start: Mapping[str, float] | None = None,
     bounds: Mapping[str, tuple[float, float]] | None = None,
+    max_evaluations: int = 40,
 ) -> list[Calibration]:
     """The protocol of the issue, each fit on rows that exclude the predicted ones:
 
@@ -681,7 +682,9 @@ def validation_protocol(
             (bridge_fit,), static
         )
         predict_rows = measured_rows((bridge_predict,), ("dlf", "ddf"), predict_speeds)
-        results.append(calibrate(model, names, fit_rows, predict_rows, start, bounds, name=label))
+        results.append(
+            calibrate(model, names, fit_rows, predict_rows, start, bounds, label, max_evaluations)
+        )
 
     for case in cases:
         if case == "a":
