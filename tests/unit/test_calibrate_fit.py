@@ -186,3 +186,17 @@ def test_parameters_map_onto_the_structure_and_train() -> None:
     )
     same, _ = apply(structure, train, {})
     assert same == structure
+
+
+def test_a_parameter_with_an_error_larger_than_itself_is_flagged() -> None:
+    """``a + 1e-3 b``: b moves the rows by 1e-3 per unit against 1 % noise, so its standard
+    error (about 10 for six rows) far exceeds its value (near 1): not determined."""
+
+    def weak(values: Mapping[str, float], row: Row) -> float:
+        return values["a"] + 1e-3 * values["b"] * SPEED[row]
+
+    rng = np.random.default_rng(3)
+    data = [Measured(r, 1.0 + 0.01 * rng.standard_normal(), np.nan) for r in ROWS]
+    result = fit(weak, data, ["a", "b"], {"a": 1.0, "b": 1.0}, {"a": (0.1, 5), "b": (-50, 50)})
+    assert any(w.startswith("b is not determined") for w in result.warnings), result.warnings
+    assert not any(w.startswith("a is not determined") for w in result.warnings)

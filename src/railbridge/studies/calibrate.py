@@ -466,6 +466,11 @@ def fit(
     matrix = jacobian(x)
     errors, correlation, warnings = covariance(matrix, final, list(names))
     for index, name in enumerate(names):
+        if errors[index] > abs(x[index]):
+            warnings.append(
+                f"{name} is not determined by these rows: its standard error "
+                f"({errors[index]:.3g}) exceeds its value ({x[index]:.4g})"
+            )
         span = high[index] - low[index]
         if x[index] - low[index] < 1e-3 * span or high[index] - x[index] < 1e-3 * span:
             warnings.append(
