@@ -94,6 +94,7 @@ def test_a_small_fit_reports_parameters_rows_and_errors(
     assert code == 0, captured.err
     document = json.loads(captured.out)
     (calibration,) = document["calibrations"]
+    assert calibration["name"] == "S3: fit 30 mph; predict S3 50 mph"
     (parameter,) = calibration["fit"]["parameters"]
     assert parameter["name"] == "damping" and parameter["standard_error"] is not None
     assert [p["row"] for p in calibration["fitted_on"]] == [

@@ -206,6 +206,9 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
             if predict_speeds
             else []
         )
+        label = f"{arguments.bridge.upper()}: fit {', '.join(map(str, fit_speeds))} mph"
+        if predict_speeds:
+            label += f"; predict {predict_bridge.upper()} {', '.join(map(str, predict_speeds))} mph"
         results = [
             calibrate(
                 model,
@@ -214,6 +217,7 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
                 predict_rows,
                 start=starts,
                 bounds=bounds,
+                name=label,
                 max_evaluations=arguments.max_evaluations,
             )
         ]
@@ -271,9 +275,10 @@ def print_calibration(result: Any) -> None:
             f"  {title}: {'row':24s} {'measured':>9s} {'thesis':>8s} {'before':>8s} {'after':>8s}"
         )
         for p in rows:
+            scale, unit = (1e3, " mm") if p.row.quantity == "rbm" else (1.0, "")
             print(
-                f"  {'':{len(title) + 1}s} {p.row.label():24s} {p.measured:9.4f} "
-                f"{p.thesis:8.4f} {p.before:8.4f} {p.after:8.4f}"
+                f"  {'':{len(title) + 1}s} {p.row.label() + unit:24s} {scale * p.measured:9.4f} "
+                f"{scale * p.thesis:8.4f} {scale * p.before:8.4f} {scale * p.after:8.4f}"
             )
         for table, mae in mean_absolute_errors(rows).items():
             print(
