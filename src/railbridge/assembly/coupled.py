@@ -35,6 +35,7 @@ rigid contact (Eq. 4.12) is recovered.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse
@@ -199,7 +200,12 @@ class CoupledSystem:
         return int(np.count_nonzero(self.wheels.dof >= 0)) + self.wedges.count
 
     def element_laws(self) -> ElementLaws:
-        """The laws of the force elements (:mod:`railbridge.assembly.laws`)."""
+        """The laws of the force elements (:mod:`railbridge.assembly.laws`), gathered once
+        per system (the reference loop evaluates them every iteration)."""
+        return self._laws
+
+    @cached_property
+    def _laws(self) -> ElementLaws:
         wheels, wedges = self.wheels, self.wedges
         on = wheels.dof >= 0
         return ElementLaws(

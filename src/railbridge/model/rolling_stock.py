@@ -315,8 +315,33 @@ def _check_half_width(name: str, value: float) -> float:
     return d
 
 
+class AxleLayout:
+    """What a vehicle's axle positions (``axle_offsets``, front first) give: the counts of
+    axles and wheels, and the wheelbase."""
+
+    if TYPE_CHECKING:  # a field or a property of each vehicle
+
+        @property
+        def axle_offsets(self) -> tuple[float, ...]: ...
+
+    @property
+    def axle_count(self) -> int:
+        """Number of axles."""
+        return len(self.axle_offsets)
+
+    @property
+    def wheel_count(self) -> int:
+        """Number of wheels (two per axle)."""
+        return 2 * self.axle_count
+
+    @property
+    def wheelbase(self) -> float:
+        """Distance from the front axle to the rear axle."""
+        return self.axle_offsets[0] - self.axle_offsets[-1]
+
+
 @dataclass(frozen=True)
-class CarOnTrucks:
+class CarOnTrucks(AxleLayout):
     """A car body (bounce, pitch, roll) on two or more trucks.
 
     Attributes
@@ -377,29 +402,13 @@ class CarOnTrucks:
         )
 
     @property
-    def axle_count(self) -> int:
-        """Number of axles."""
-        return len(self.axle_offsets)
-
-    @property
-    def wheel_count(self) -> int:
-        """Number of wheels (two per axle)."""
-        return 2 * self.axle_count
-
-    @property
-    def wheelbase(self) -> float:
-        """Distance from the front axle to the rear axle."""
-        axles = self.axle_offsets
-        return axles[0] - axles[-1]
-
-    @property
     def total_mass(self) -> float:
         """The whole vehicle's mass."""
         return self.body_mass + sum(truck.total_mass for truck in self.trucks)
 
 
 @dataclass(frozen=True)
-class MovingForce:
+class MovingForce(AxleLayout):
     """Axles of constant vertical force (N each, half on each rail), no dynamics."""
 
     name: str
@@ -414,24 +423,9 @@ class MovingForce:
         object.__setattr__(self, "axle_loads", loads)
         object.__setattr__(self, "axle_offsets", offsets)
 
-    @property
-    def axle_count(self) -> int:
-        """Number of axles."""
-        return len(self.axle_offsets)
-
-    @property
-    def wheel_count(self) -> int:
-        """Number of wheels (two per axle)."""
-        return 2 * self.axle_count
-
-    @property
-    def wheelbase(self) -> float:
-        """Distance from the front axle to the rear axle."""
-        return self.axle_offsets[0] - self.axle_offsets[-1]
-
 
 @dataclass(frozen=True)
-class MovingOscillator:
+class MovingOscillator(AxleLayout):
     """One axle: a sprung mass (bounce only) on a spring and damper per wheel, over the two
     wheels' unsprung masses. ``stiffness = 0`` with ``sprung_mass = 0`` is a moving mass.
 
@@ -473,21 +467,6 @@ class MovingOscillator:
     def axle_offsets(self) -> tuple[float, ...]:
         """One axle at the centre."""
         return (0.0,)
-
-    @property
-    def axle_count(self) -> int:
-        """One axle."""
-        return 1
-
-    @property
-    def wheel_count(self) -> int:
-        """Two wheels."""
-        return 2
-
-    @property
-    def wheelbase(self) -> float:
-        """Zero: one axle."""
-        return 0.0
 
 
 def rigid_car_of(car: CarOnTrucks) -> Vehicle:
