@@ -28,6 +28,7 @@ BAD = [
     (["--bridge", "s2", "--quantities", "dlf,stress"], "--quantities"),
     (["--bridge", "s2", "--time-step", "1 s"], "--time-step"),
     (["--bridge", "s2", "--max-evaluations", "0"], "--max-evaluations"),
+    (["--bridge", "s2", "--screen", "-1"], "--screen"),
     (["--protocol", "a,d"], "--protocol"),
     (["--fit", "damping"], "--bridge"),
     (["--bridge", "s2", "--measured", "no-such-file.csv"], "--measured"),
@@ -130,7 +131,8 @@ def _reduced(
     ]
     channels += [
         {"channel": f"disp_{side}", "location": f"S2-{side}", "quantity": "displacement",
-         "net_displacement_m": n, "rigid_body_movement_m": r}
+         "net_displacement_m": n, "rigid_body_movement_m": r,
+         "maximum_m": None if n is None else n + r}
         for side, n, r in (("L", net[0], rigid[0]), ("R", net[1], rigid[1]))
     ]  # fmt: skip
     channels += extra or []
@@ -146,9 +148,10 @@ def _reduced(
 def test_reduced_records_make_the_tables_rows(tmp_path: Path) -> None:
     """Rows from ``field reduce`` folders (studies.calibrate.reduced_rows), made as Tables
     5.7A, 5.8A and 5.4 are: per rail the largest wheel load and the net displacement over the
-    crawl record's, and the crawl's rigid-body movement; each row at its record's speed (to
-    0.01 mph). The expected values are the ratios of the numbers written here (exact to
-    round-off). A rail whose net displacement the reduction left out (null) gives no DDF."""
+    crawl record's, and the crawl's rigid-body movement and largest displacement; each row at
+    its record's speed (to 0.01 mph). The expected values are the ratios of the numbers
+    written here (exact to round-off). A rail whose net displacement the reduction left out
+    (null) gives no DDF."""
     from railbridge.studies.calibrate import reduced_rows
 
     crawl = _reduced(tmp_path / "c", 1.0, [100.0, 110.0], [90.0, 95.0], (4e-3, 5e-3), (1e-3, 2e-3))
@@ -158,6 +161,8 @@ def test_reduced_records_make_the_tables_rows(tmp_path: Path) -> None:
         {
             "S2 RBM left 1 mph": 1e-3,
             "S2 RBM right 1 mph": 2e-3,
+            "S2 PEAK left 1 mph": 5e-3,
+            "S2 PEAK right 1 mph": 7e-3,
             "S2 DLF left 27.4 mph": 132.0 / 110.0,
             "S2 DDF left 27.4 mph": 5e-3 / 4e-3,
             "S2 DLF right 27.4 mph": 99.0 / 95.0,

@@ -1,13 +1,13 @@
 """Synthetic records made with known parameters are calibrated back to them.
 
-The trestle model of S3 (``railbridge.studies.calibrate``, model ``pile``) is run with a known
-span damping and chord EI; its DDF and DLF per rail at 30 and 50 mph, with seeded relative
-noise of 0.5 % (about the scatter of the two rails' crawl-speed ratios in Tables 5.7A, 5.8A
-is ten times that; 0.5 % keeps the band narrow enough to be a test), are the "measured" rows.
-The fit from the preset values must return the truth within three of its reported standard
-errors (a 3-sigma band of a linearised fit), and those errors must be small enough to say
-something (under 30 % of the value). Δt = 2 ms keeps the test short: the truth and the fit
-use the same model, so the discretisation cancels.
+The trestle model of S3 (``railbridge.studies.calibrate``, model ``pile``) is run with known
+parameters (:data:`TRUTHS`); its DDF and DLF per rail at 30 and 50 mph and its crawl-speed
+peak displacement per rail, with seeded relative noise of 0.5 %, are the "measured" rows (the
+scatter of the two rails' crawl-speed ratios in Tables 5.7A, 5.8A is ten times that; 0.5 %
+keeps the band narrow enough to be a test). The fit from the preset values must return the
+truth within three of its reported standard errors (a 3-sigma band of a linearised fit), and
+those errors must be small enough to say something (under 30 % of the value). Δt = 2 ms keeps
+the test short: the truth and the fit use the same model, so the discretisation cancels.
 """
 
 from __future__ import annotations
@@ -17,13 +17,18 @@ import pytest
 
 from railbridge.studies.calibrate import Measured, ModelOptions, Row, TrestleModel, calibrate
 
-TRUTH = {"damping": 0.5, "chord_ei": 0.85}
+#: Two cases, each of two parameters these rows separate: the span's damping with the
+#: chords' EI, and with the fixity of the lapped stringers' joints. The three together are
+#: not recovered from these rows: the descent from the preset ends in a second minimum
+#: (damping 0.215, EI 0.787, fixity 0.517; rms residual 0.76 % against 0.42 % at the truth)
+#: whose standard errors do not cover the truth (docs/calibration.md).
+TRUTHS = ({"damping": 0.5, "chord_ei": 0.85}, {"damping": 0.5, "fixity": 0.4})
 ROWS = [
     Row("s3", quantity, side, speed)
     for quantity in ("ddf", "dlf")
     for side in ("left", "right")
     for speed in (30, 50)
-]
+] + [Row("s3", "peak", side, 1) for side in ("left", "right")]
 
 
 @pytest.fixture(scope="module")
@@ -31,15 +36,18 @@ def model() -> TrestleModel:
     return TrestleModel(ModelOptions("pile", 2e-3))
 
 
-def test_known_parameters_are_recovered_within_their_uncertainty(model: TrestleModel) -> None:
+@pytest.mark.parametrize("truths", TRUTHS, ids=lambda t: "-".join(t))
+def test_known_parameters_are_recovered_within_their_uncertainty(
+    model: TrestleModel, truths: dict[str, float]
+) -> None:
     rng = np.random.default_rng(2026)
     data = [
-        Measured(row, model.value(row, TRUTH) * (1.0 + 0.005 * rng.standard_normal()), np.nan)
+        Measured(row, model.value(row, truths) * (1.0 + 0.005 * rng.standard_normal()), np.nan)
         for row in ROWS
     ]
-    result = calibrate(model, ("damping", "chord_ei"), data, [], max_evaluations=20)
+    result = calibrate(model, tuple(truths), data, [], max_evaluations=20)
     fitted = result.fitted
-    for name, truth in TRUTH.items():
+    for name, truth in truths.items():
         index = fitted.names.index(name)
         error = fitted.standard_errors[index]
         assert np.isfinite(error) and error < 0.3 * truth, fitted.as_dict()

@@ -188,6 +188,70 @@ def test_parameters_map_onto_the_structure_and_train() -> None:
     assert same == structure
 
 
+def test_fixity_is_the_monforton_wu_factor_of_the_continuous_joints() -> None:
+    """``r = 1 / (1 + 3 EI / (k L))`` (Monforton and Wu 1963): at r = 0.5 the joints the
+    preset makes continuous become springs of k = 3 EI / L; at 0 hinges, so that every
+    stringer line of the lapped chord is butted at every bent; at 1 the preset itself. The
+    preset's hinges stay hinges (``continuity`` is their parameter)."""
+    from railbridge.presets import load_train
+    from railbridge.presets.structures import load_structure
+
+    structure = load_structure("uppal1990-open-deck-trestle")
+    train = load_train("uppal1990-test-train-2")
+    half, _ = apply(structure, train, {"fixity": 0.5, "chord_ei": 2.0})
+    hinged, _ = apply(structure, train, {"fixity": 0.0})
+    mean_span = structure.length / len(structure.spans)
+    for chord, old_chord in zip(half.chords, structure.chords, strict=True):
+        for line, old in zip(chord.lines, old_chord.lines, strict=True):
+            line_ei = 2.0 * sum(old.flexural_rigidity) / len(old.flexural_rigidity)
+            for joint, before in zip(line.joints, old.joints, strict=True):
+                if before.kind == "continuous":
+                    assert joint.kind == "spring"
+                    assert joint.rotational_stiffness == pytest.approx(
+                        3.0 * line_ei / mean_span, rel=1e-12
+                    )
+                else:
+                    assert joint == before
+    kinds = {j.kind for c in hinged.chords for line in c.lines for j in line.joints}
+    assert kinds == {"hinge"}
+
+
+def test_crawl_rows_are_table_5_8_plus_table_5_4() -> None:
+    """The crawl peak is Table 5.8's net displacement at 1 mph plus Table 5.4's rigid-body
+    movement (S2 left: 4.44 + 1.85 mm), as Table 5.6 adds them; its S3 average is Table
+    5.6's 4.63 mm (to the 0.01 mm of its print: the average of the two rails' 5.23 and
+    4.05 mm is 4.64)."""
+    rows = {d.row: d.measured for d in measured_rows(("s2", "s3"), ("rbm", "peak"))}
+    assert rows[Row("s2", "peak", "left", 1)] == pytest.approx((4.44 + 1.85) * 1e-3, rel=1e-12)
+    assert rows[Row("s2", "rbm", "right", 1)] == pytest.approx(2.50e-3, rel=1e-12)
+    average = 0.5 * (rows[Row("s3", "peak", "left", 1)] + rows[Row("s3", "peak", "right", 1)])
+    assert average == pytest.approx(4.63e-3, abs=0.011e-3)
+
+
+def test_crawl_peak_of_a_simple_span_is_the_closed_form() -> None:
+    """On the simple span (the S2 variant of ``trestle_effects``), the model's crawl peak
+    (beam-element influence lines, train 2 rolled over both rails) is the closed-form
+    static envelope of ``railbridge.field.static.chord_static_displacement`` (Euler-Bernoulli
+    simple span, lever rule): beam elements are nodally exact and midspan is a node; 0.1 %
+    allows for the 2.6 cm grid of train positions at which the peak is sampled."""
+    from railbridge.assembly.wheels import wheel_table
+    from railbridge.field.static import chord_static_displacement
+    from railbridge.model import THESIS_GRAVITY
+    from railbridge.presets import load_span, load_train
+    from railbridge.studies.calibrate import crawl_peak
+    from railbridge.studies.trestle_effects import variants
+
+    simple = variants("uppal1990-open-deck-trestle")["simple span"]
+    train = load_train("uppal1990-test-train-2")
+    span = load_span("uppal1990-open-deck-s2")
+    wheels = wheel_table(train)
+    loads = wheels.static_loads(THESIS_GRAVITY)
+    got = crawl_peak(simple, train, 0)
+    for chord in (1, 2):
+        expected = chord_static_displacement(span, wheels, loads, chord=chord)
+        assert got[chord - 1] == pytest.approx(expected, rel=1e-3)
+
+
 def test_a_parameter_with_an_error_larger_than_itself_is_flagged() -> None:
     """``a + 1e-3 b``: b moves the rows by 1e-3 per unit against 1 % noise, so its standard
     error (about 10 for six rows) far exceeds its value (near 1): not determined."""
@@ -200,3 +264,36 @@ def test_a_parameter_with_an_error_larger_than_itself_is_flagged() -> None:
     result = fit(weak, data, ["a", "b"], {"a": 1.0, "b": 1.0}, {"a": (0.1, 5), "b": (-50, 50)})
     assert any(w.startswith("b is not determined") for w in result.warnings), result.warnings
     assert not any(w.startswith("a is not determined") for w in result.warnings)
+
+
+def test_screening_starts_the_descent_in_the_better_basin() -> None:
+    """``f(a) = (a² - 1)² + 0.2 (a + 1)²`` has its global minimum, 0, at a = -1 and a local
+    one near a = 0.95. From a = 1.2 the descent ends in the local one; with eight Halton
+    points over the bounds it starts from the best of them and ends at -1 (to the 1e-3 of
+    the descent's tolerances)."""
+
+    def double_well(values: Mapping[str, float], row: Row) -> float:
+        a = values["a"]
+        return 1.0 + (a * a - 1.0) ** 2 + 0.2 * (a + 1.0) ** 2
+
+    data = [Measured(r, 1.0, np.nan) for r in ROWS]
+    bounds = {"a": (-2.0, 2.0)}
+    local = fit(double_well, data, ["a"], {"a": 1.2}, bounds, relative_step=1e-4)
+    assert 0.8 < local.values[0] < 1.0
+    best = fit(double_well, data, ["a"], {"a": 1.2}, bounds, relative_step=1e-4, screen=8)
+    assert best.values[0] == pytest.approx(-1.0, abs=1e-3)
+
+
+def test_screening_points_fill_the_box_logarithmically_for_scales() -> None:
+    """A scale (both bounds positive) is spread in its logarithm, a ratio linearly; every
+    point is inside the bounds, and the sequence is the same every call."""
+    from railbridge.studies.calibrate import screening_points
+
+    low, high = np.array([0.05, 0.0]), np.array([5.0, 1.0])
+    points = np.array(screening_points(low, high, 64))
+    assert np.all(points >= low) and np.all(points <= high)
+    # Halton's first coordinate is the base-2 van der Corput sequence: 1/2, 1/4, 3/4, ...
+    assert points[0, 0] == pytest.approx(0.05 * 100**0.5, rel=1e-12)
+    assert points[0, 1] == pytest.approx(1 / 3, rel=1e-12)
+    assert np.median(points[:, 0]) == pytest.approx(0.5, rel=0.1)  # geometric middle of 0.05-5
+    np.testing.assert_array_equal(points, np.array(screening_points(low, high, 64)))

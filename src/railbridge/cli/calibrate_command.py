@@ -20,8 +20,9 @@ def register(actions: Any) -> None:
 
     calibrate = actions.add_parser(
         "calibrate",
-        help="fit bents, damping, EI, track, continuity, vehicle damping to Tables 5.4, 5.7A, "
-        "5.8A by bounded least squares; predict the rows not fitted; the validation protocol",
+        help="fit bents, damping, EI, joint fixity, track, continuity, vehicle damping to "
+        "Tables 5.4, 5.7A, 5.8A and the crawl peaks (5.8 + 5.4) by bounded least squares; "
+        "predict the rows not fitted; the validation protocol",
     )
     calibrate.add_argument("--bridge", choices=("s2", "s3"), help="the bridge fitted")
     calibrate.add_argument(
@@ -42,14 +43,14 @@ def register(actions: Any) -> None:
     )
     calibrate.add_argument(
         "--quantities",
-        default="dlf,ddf,rbm",
+        default="dlf,ddf,rbm,peak",
         help="measured quantities fitted: dlf (Table 5.7A), ddf (5.8A), rbm (crawl rigid-body "
-        "movement, 5.4) (default %(default)s)",
+        "movement, 5.4), peak (crawl largest displacement, 5.8 + 5.4) (default %(default)s)",
     )
     calibrate.add_argument(
         "--measured",
         help="CSV of measured rows replacing the tables' (columns quantity, side, speed_mph, "
-        "value; quantity dlf, ddf or rbm (m); side left or right), e.g. from reduced records",
+        "value; quantity dlf, ddf, rbm or peak (m); side left or right), e.g. from reduced records",
     )
     calibrate.add_argument(
         "--records",
@@ -75,6 +76,14 @@ def register(actions: Any) -> None:
     calibrate.add_argument("--time-step", default="1 ms", help="time step (default %(default)s)")
     calibrate.add_argument(
         "--max-evaluations", type=int, default=40, help="least-squares iterations at most"
+    )
+    calibrate.add_argument(
+        "--screen",
+        type=int,
+        default=0,
+        metavar="N",
+        help="start each fit from the best of the start and N Halton points over the bounds "
+        "(the model's peaks have local minima; default %(default)s: the start alone)",
     )
     calibrate.add_argument(
         "--protocol",
@@ -114,6 +123,7 @@ def read_measured(
 ) -> list[Any]:
     """The rows of a ``--measured`` CSV (no thesis prediction beside them)."""
     from railbridge.studies.calibrate import SIDES, Measured, Row
+    from railbridge.studies.calibrate_parameters import CRAWL_QUANTITIES, QUANTITIES
 
     try:
         with Path(path).open(newline="", encoding="utf-8-sig") as stream:
@@ -130,15 +140,16 @@ def read_measured(
             raise InputError(
                 where, line, "columns quantity, side, speed_mph, value with numbers"
             ) from None
-        if quantity not in ("dlf", "ddf", "rbm") or side not in SIDES:
-            raise InputError(where, f"{quantity} {side}", "quantity dlf/ddf/rbm, side left/right")
+        if quantity not in QUANTITIES or side not in SIDES:
+            raise InputError(
+                where, f"{quantity} {side}", f"quantity {'/'.join(QUANTITIES)}, side left/right"
+            )
         if not (math.isfinite(value) and value > 0.0):
             raise InputError(where, value, "a positive finite value")
-        if quantity in quantities and (quantity == "rbm" or speed in speeds):
+        crawl = quantity in CRAWL_QUANTITIES
+        if quantity in quantities and (crawl or speed in speeds):
             rows.append(
-                Measured(
-                    Row(bridge, quantity, side, 1 if quantity == "rbm" else speed), value, math.nan
-                )
+                Measured(Row(bridge, quantity, side, 1 if crawl else speed), value, math.nan)
             )
     if not rows:
         raise InputError("--measured", path, "at least one row of the chosen quantities and speeds")
@@ -156,8 +167,11 @@ def split_records(
     each speed matched to its record's whole mph; one line naming the option if a speed
     has no record, or a record no speed."""
     from railbridge.studies.calibrate import nearest_mph
+    from railbridge.studies.calibrate_parameters import CRAWL_QUANTITIES
 
-    recorded = sorted({nearest_mph(m.row.speed) for m in rows if m.row.quantity != "rbm"})
+    recorded = sorted(
+        {nearest_mph(m.row.speed) for m in rows if m.row.quantity not in CRAWL_QUANTITIES}
+    )
     for option, speeds in (("--on", fit_speeds), ("--predict", predict_speeds)):
         for speed in speeds:
             if speed not in recorded:
@@ -172,11 +186,13 @@ def split_records(
     fitted = [
         m
         for m in rows
-        if m.row.quantity == "rbm"
+        if m.row.quantity in CRAWL_QUANTITIES
         or (nearest_mph(m.row.speed) in fit_speeds and m.row.quantity in fitted_quantities)
     ]
     predicted = [
-        m for m in rows if m.row.quantity != "rbm" and nearest_mph(m.row.speed) in predict_speeds
+        m
+        for m in rows
+        if m.row.quantity not in CRAWL_QUANTITIES and nearest_mph(m.row.speed) in predict_speeds
     ]
     if not fitted:
         raise InputError("--on", list(fit_speeds), "speeds whose records give rows to fit")
@@ -201,16 +217,18 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         reduced_rows,
         validation_protocol,
     )
-    from railbridge.studies.calibrate_parameters import PARAMETERS
+    from railbridge.studies.calibrate_parameters import CRAWL_QUANTITIES, PARAMETERS, QUANTITIES
 
     step = to_si("--time-step", arguments.time_step, "time")
     if not (math.isfinite(step) and 0.0 < step <= 5e-3):
         raise InputError("--time-step", arguments.time_step, "a time step from 0 to 5 ms")
     if arguments.max_evaluations < 1:
         raise InputError("--max-evaluations", arguments.max_evaluations, "a positive integer")
+    if arguments.screen < 0:
+        raise InputError("--screen", arguments.screen, "a whole number of points, 0 or more")
     quantities = [q.strip() for q in arguments.quantities.split(",") if q.strip()]
-    if not quantities or any(q not in ("dlf", "ddf", "rbm") for q in quantities):
-        raise InputError("--quantities", arguments.quantities, "a list of dlf, ddf, rbm")
+    if not quantities or any(q not in QUANTITIES for q in quantities):
+        raise InputError("--quantities", arguments.quantities, f"a list of {', '.join(QUANTITIES)}")
     names = list(arguments.fit)
     check_parameters(names, arguments.model)
     starts = {k: _number(f"--start {k}", v) for k, v in _pairs("--start", arguments.start).items()}
@@ -236,7 +254,15 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         if not cases or any(c not in ("a", "b", "c") for c in cases):
             raise InputError("--protocol", arguments.protocol, "a list of a, b, c")
         results = validation_protocol(
-            model, names, quantities, cases, None, starts, bounds, arguments.max_evaluations
+            model,
+            names,
+            quantities,
+            cases,
+            None,
+            starts,
+            bounds,
+            arguments.max_evaluations,
+            arguments.screen,
         )
     else:
         if arguments.bridge is None:
@@ -256,7 +282,8 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
             raise InputError(
                 "--predict", arguments.predict, "speeds not fitted (--on) on the same bridge"
             )
-        dynamic = [q for q in quantities if q != "rbm"]
+        dynamic = [q for q in quantities if q not in CRAWL_QUANTITIES]
+        crawl = [q for q in quantities if q in CRAWL_QUANTITIES]
         recorded = []
         if arguments.records is not None:
             if arguments.measured is not None:
@@ -264,7 +291,7 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
             recorded = reduced_rows(
                 arguments.bridge,
                 arguments.records,
-                ("dlf", "ddf", *(["rbm"] if "rbm" in quantities else [])),
+                ("dlf", "ddf", *crawl),
                 arguments.records_location,
             )
             fit_rows, predicted_recorded = split_records(
@@ -274,8 +301,8 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
             fit_rows = read_measured(arguments.measured, arguments.bridge, quantities, fit_speeds)
         else:
             fit_rows = measured_rows((arguments.bridge,), dynamic, fit_speeds)
-            if "rbm" in quantities:
-                fit_rows += measured_rows((arguments.bridge,), ("rbm",))
+            if crawl:
+                fit_rows += measured_rows((arguments.bridge,), crawl)
         predict_rows = (
             measured_rows((predict_bridge,), ("dlf", "ddf"), predict_speeds)
             if predict_speeds
@@ -296,6 +323,7 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
                 bounds=bounds,
                 name=label,
                 max_evaluations=arguments.max_evaluations,
+                screen=arguments.screen,
             )
         ]
     document: dict[str, Any] = {"calibrations": [r.as_dict() for r in results]}
@@ -324,7 +352,7 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
 def print_calibration(result: Any) -> None:
     """The fitted parameters, correlations, warnings, and the rows with their errors."""
     from railbridge.studies.calibrate import mean_absolute_errors
-    from railbridge.studies.calibrate_parameters import PARAMETERS
+    from railbridge.studies.calibrate_parameters import CRAWL_QUANTITIES, PARAMETERS
 
     fitted = result.fitted
     print(f"\n{result.name}")
@@ -352,7 +380,7 @@ def print_calibration(result: Any) -> None:
             f"  {title}: {'row':24s} {'measured':>9s} {'thesis':>8s} {'before':>8s} {'after':>8s}"
         )
         for p in rows:
-            scale, unit = (1e3, " mm") if p.row.quantity == "rbm" else (1.0, "")
+            scale, unit = (1e3, " mm") if p.row.quantity in CRAWL_QUANTITIES else (1.0, "")
             print(
                 f"  {'':{len(title) + 1}s} {p.row.label() + unit:24s} {scale * p.measured:9.4f} "
                 f"{scale * p.thesis:8.4f} {scale * p.before:8.4f} {scale * p.after:8.4f}"

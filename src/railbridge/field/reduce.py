@@ -527,7 +527,7 @@ def read_reduction(folder: str | Path, field_name: str = "folder") -> ReducedRec
             channel: dict[str, Any] = {
                 k: str(entry[k]) for k in ("channel", "location", "quantity")
             }
-            for key in ("rigid_body_movement_m", "net_displacement_m"):
+            for key in ("rigid_body_movement_m", "net_displacement_m", "maximum_m"):
                 channel[key] = _number(entry.get(key))
             channels.append(channel)
         loads: dict[str, list[float]] = {}

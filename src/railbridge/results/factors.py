@@ -200,6 +200,108 @@ def section_peaks(
     return tuple(found)
 
 
+def _grid(crossing: Crossing) -> Array:
+    """The positions the influence lines are tabulated at: the rails' whole length, 1 cm."""
+    structure = crossing.system.structure.structure
+    track = structure.track
+    start = -track.approach_lengths[0] if track else 0.0
+    end = structure.length + (track.approach_lengths[1] if track else 0.0)
+    return np.linspace(start, end, max(2001, int((end - start) / 0.01)))
+
+
+def quasi_static_deflection(
+    crossing: Crossing,
+    position: float,
+    chord: int,
+    positions: Array | None = None,
+    grid: Array | None = None,
+) -> Array:
+    """The quasi-static deflection (m) of ``chord`` at ``position`` at every time of
+    ``crossing``: the same model's influence line under the static wheel loads,
+    ``Σ P_i η(x_i(t))``, the crawl limit of its history. ``positions`` (wheel positions at
+    every time) and ``grid`` (where the line is tabulated) reuse what the caller has."""
+    system = crossing.system
+    wheels = system.wheels
+    if positions is None:
+        positions = wheels.positions(crossing.time, crossing.speed)
+    if grid is None:
+        grid = _grid(crossing)
+    quasi = np.zeros(crossing.time.size)
+    for rail in (1, 2):
+        line = influence_line(system.structure, position, "deflection", grid, rail, chord)
+        chosen = wheels.rail == rail
+        quasi += np.sum(
+            np.interp(positions[:, chosen], grid, line, left=0.0, right=0.0)
+            * wheels.static_load[chosen],
+            axis=1,
+        )
+    return quasi
+
+
+@dataclass(frozen=True)
+class NetDisplacement:
+    """A displacement history reduced as the field tests reduced theirs (m): its largest
+    value, its least while the train passes over the gauge (the rigid-body movement, "the
+    minimum value of displacement from the vertical displacement versus time plots", Uppal
+    1990, Section 5.1.3) and their difference, the net displacement (Table 5.8)."""
+
+    peak: float
+    trough: float
+
+    @property
+    def net(self) -> float:
+        """The peak less the trough."""
+        return self.peak - self.trough
+
+
+def passing(crossing: Crossing, position: float, positions: Array | None = None) -> Array:
+    """At every time of ``crossing``: whether the train is passing over ``position``, from its
+    first wheel's arrival there to its last wheel's (as ``railbridge field reduce`` takes a
+    record's window)."""
+    if positions is None:
+        positions = crossing.system.wheels.positions(crossing.time, crossing.speed)
+    mask: Array = (positions.max(axis=1) >= position) & (positions.min(axis=1) <= position)
+    return mask
+
+
+def net_displacement(history: Array, window: Array) -> NetDisplacement:
+    """``history`` reduced over ``window`` (:class:`NetDisplacement`); the trough is the
+    history's least over the whole record if the window is empty."""
+    values = np.asarray(history, dtype=float)
+    inside = values[window] if np.any(window) else values
+    return NetDisplacement(float(np.max(values)), float(np.min(inside)))
+
+
+def _wheel_loads(
+    crossing: Crossing, midspan: float, length: float, positions: Array, filtered: Array
+) -> tuple[list[float], list[float]]:
+    """Per rail, the largest filtered contact force of a wheel within a quarter of the span
+    ``length`` of ``midspan``, and the largest ratio of one to its static load."""
+    wheels = crossing.system.wheels
+    near = np.abs(positions - midspan) <= 0.25 * length
+    loads, factors = [], []
+    for rail in (1, 2):
+        chosen = wheels.rail == rail
+        masked = np.where(near[:, chosen], filtered[:, chosen], -np.inf)
+        loads.append(float(np.max(masked)))
+        factors.append(float(np.max(masked / wheels.static_load[chosen])))
+    return loads, factors
+
+
+def midspan_load_factors(
+    crossing: Crossing, span: int, cutoff: float = DEFAULT_CUTOFF
+) -> tuple[float, float]:
+    """The DLF per rail at the midspan of ``span`` (0-based), as :func:`summarise` gives it,
+    without the rest of the summary."""
+    structure = crossing.system.structure.structure
+    supports = structure.support_positions
+    midspan = 0.5 * (supports[span] + supports[span + 1])
+    positions = crossing.system.wheels.positions(crossing.time, crossing.speed)
+    filtered = lowpass(crossing.contact_force(), crossing.time_step, cutoff)
+    _, factors = _wheel_loads(crossing, midspan, structure.spans[span], positions, filtered)
+    return factors[0], factors[1]
+
+
 def _ratio(dynamic: float, static: float) -> float:
     """``dynamic / static``, NaN for a chord that carries nothing (a single beam's chord 2)."""
     return dynamic / static if static > 0.0 else float("nan")
@@ -225,7 +327,7 @@ def summarise(
     track = structure.track
     start = -track.approach_lengths[0] if track else 0.0
     end = structure.length + (track.approach_lengths[1] if track else 0.0)
-    grid = np.linspace(start, end, max(2001, int((end - start) / 0.01)))
+    grid = _grid(crossing)
     supports = structure.support_positions
     spans = []
     for index, length in enumerate(structure.spans):
@@ -237,25 +339,11 @@ def summarise(
             moment.append(float(np.max(sagging)))
             moduli = structure.chords[chord - 1].section_modulus
             stress.append(moment[-1] / moduli[index] if moduli else float("nan"))
-            quasi = np.zeros(crossing.time.size)
-            for rail in (1, 2):
-                line = influence_line(system.structure, midspan, "deflection", grid, rail, chord)
-                chosen = wheels.rail == rail
-                quasi += np.sum(
-                    np.interp(positions[:, chosen], grid, line, left=0.0, right=0.0)
-                    * wheels.static_load[chosen],
-                    axis=1,
-                )
+            quasi = quasi_static_deflection(crossing, midspan, chord, positions, grid)
             static.append(float(np.max(quasi)))
             history = crossing.section(midspan, chord=chord, kind="acceleration")
             acceleration.append(float(np.max(np.abs(lowpass(history, dt, cutoff)))))
-        near = np.abs(positions - midspan) <= 0.25 * length
-        loads, factors = [], []
-        for rail in (1, 2):
-            chosen = wheels.rail == rail
-            masked = np.where(near[:, chosen], filtered[:, chosen], -np.inf)
-            loads.append(float(np.max(masked)))
-            factors.append(float(np.max(masked / wheels.static_load[chosen])))
+        loads, factors = _wheel_loads(crossing, midspan, length, positions, filtered)
         spans.append(
             SpanFactors(
                 span=index + 1,

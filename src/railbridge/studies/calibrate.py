@@ -13,15 +13,20 @@ The measured rows (:func:`measured_rows`) are
 * Table 5.8A, ``D_d / D_crawl``: the same for the midspan displacement net of rigid-body
   movement (the DDF);
 * Table 5.4, the rigid-body movement at midspan at crawl speed (the bents' settlement under
-  train 2), per rail, in mm.
+  train 2), per rail, in m;
+* Tables 5.8 + 5.4, the largest midspan displacement at crawl speed: the net displacement
+  plus the rigid-body movement, as Table 5.6 adds them, per rail, in m.
 
 The ratios are taken from the values printed in Tables 5.7 and 5.8 (not the two-digit ratios
 of 5.7A / 5.8A), and so are the thesis's own predicted ratios beside them; NaN entries (a
-channel that did not work) are left out. The model's DLF and DDF are those of
-:func:`railbridge.results.factors.summarise` at the measured span's midspan (dynamic over the
-same model's quasi-static value, the crawl limit); its rigid-body movement is the largest
-quasi-static mean settlement of the measured span's two bents under train 2's static wheel
-loads (:func:`rigid_body_movement`).
+channel that did not work) are left out. The model's numbers are reduced as the measurements
+were: its DDF is the net displacement at midspan (the peak less the least value while the
+train passes over midspan, Section 5.1.3) over the same of its quasi-static history
+(:func:`net_ddf`); its DLF is that of :func:`railbridge.results.factors.summarise` at the
+measured span's midspan (:func:`~railbridge.results.factors.midspan_load_factors`); its
+rigid-body movement is the largest quasi-static mean settlement of the measured span's two
+bents under train 2's static wheel loads (:func:`rigid_body_movement`), and its crawl peak
+the largest quasi-static midspan displacement (:func:`crawl_peak`).
 
 The parameters (:data:`PARAMETERS`) are physical and map onto the preset structure and the
 train by :func:`apply`. Residuals are relative, ``(model - measured) / measured``. The
@@ -41,6 +46,7 @@ from typing import Literal
 
 import numpy as np
 import scipy.optimize
+import scipy.stats
 from numpy.typing import NDArray
 
 from railbridge.assembly.structure import build_structure, influence_line
@@ -49,13 +55,24 @@ from railbridge.errors import InputError
 from railbridge.field.reduce import ReducedRecord, read_reduction
 from railbridge.model import THESIS_GRAVITY
 from railbridge.model.crossing import CrossingScenario
-from railbridge.model.structure import HINGE, Joint, Structure
+from railbridge.model.structure import CONTINUOUS, HINGE, Joint, Structure
 from railbridge.model.train import Train
 from railbridge.model.vehicle import Vehicle
 from railbridge.presets import load_train
-from railbridge.results.factors import summarise
+from railbridge.results.crossing import Crossing
+from railbridge.results.factors import (
+    midspan_load_factors,
+    net_displacement,
+    passing,
+    quasi_static_deflection,
+)
 from railbridge.solve.crossing import simulate_crossing
-from railbridge.studies.calibrate_parameters import PARAMETERS, PROTOCOL_PARAMETERS
+from railbridge.studies.calibrate_parameters import (
+    CRAWL_QUANTITIES,
+    PARAMETERS,
+    PROTOCOL_PARAMETERS,
+    QUANTITIES,
+)
 from railbridge.studies.trestle_effects import MPH, variants
 from railbridge.thesis.field_tables import field_tables
 
@@ -73,7 +90,8 @@ RANK_TOLERANCE = 1e-6
 #: The speeds of the measured ratio rows (Tables 5.7A, 5.8A); 1 mph is the crawl reference.
 SPEEDS = (10, 30, 50)
 TRAIN = "uppal1990-test-train-2"
-TABLES = {"dlf": "5.7A", "ddf": "5.8A", "rbm": "5.4"}
+TABLES = {"dlf": "5.7A", "ddf": "5.8A", "rbm": "5.4", "peak": "5.8+5.4"}
+
 SIDES = ("left", "right")
 
 
@@ -134,10 +152,13 @@ def apply(
         lines = []
         for line in chord.lines:
             rigidity = tuple(value * full["chord_ei"] for value in line.flexural_rigidity)
-            joint_stiffness = full["continuity"] * sum(rigidity) / len(rigidity) / mean_span
+            line_stiffness = sum(rigidity) / len(rigidity) / mean_span
+            joint_stiffness = full["continuity"] * line_stiffness
             joints = tuple(
                 Joint("spring", joint_stiffness)
                 if joint == HINGE and joint_stiffness > 0.0
+                else _partly_fixed(full["fixity"], line_stiffness)
+                if joint == CONTINUOUS
                 else joint
                 for joint in line.joints
             )
@@ -173,10 +194,22 @@ def apply(
     return fitted, replace(train, vehicles=vehicles)
 
 
+def _partly_fixed(fixity: float, line_stiffness: float) -> Joint:
+    """The joint of fixity factor ``fixity`` (Monforton and Wu 1963,
+    ``r = 1 / (1 + 3 EI / (k L))``) for a stringer line of ``EI / L = line_stiffness``: the
+    continuous stringer at 1, a hinge at 0, else the rotational spring
+    ``k = 3 (EI / L) r / (1 - r)``."""
+    if fixity >= 1.0:
+        return CONTINUOUS
+    if fixity <= 0.0:
+        return HINGE
+    return Joint("spring", 3.0 * line_stiffness * fixity / (1.0 - fixity))
+
+
 @dataclass(frozen=True)
 class Row:
-    """One measured quantity: bridge key, quantity (``dlf``, ``ddf`` or ``rbm``), rail side
-    and speed (mph; 1 for the crawl-speed rigid-body movement)."""
+    """One measured quantity: bridge key, quantity (``dlf``, ``ddf``, ``rbm`` or ``peak``),
+    rail side and speed (mph; 1 for the crawl-speed ``rbm`` and ``peak``)."""
 
     bridge: str
     quantity: str
@@ -215,12 +248,16 @@ def measured_rows(
     for key in bridges:
         bridge = BRIDGES[key]
         for quantity in quantities:
-            if quantity == "rbm":
-                crawl = data["table_5_4"]["rows"][0]
+            if quantity in CRAWL_QUANTITIES:
+                rigid = data["table_5_4"]["rows"][0]
                 offset = 1 if key == "s3" else 4
+                net = {int(r[0]): r for r in data["table_5_8"][bridge.table_key]}[1]
                 for index, side in enumerate(SIDES):
-                    row = Row(key, "rbm", side, 1)
-                    found.append(Measured(row, float(crawl[offset + index]) * 1e-3, math.nan))
+                    value = float(rigid[offset + index])
+                    if quantity == "peak":
+                        value += float(net[1 + index])
+                    row = Row(key, quantity, side, 1)
+                    found.append(Measured(row, value * 1e-3, math.nan))
                 continue
             block = data["table_5_7" if quantity == "dlf" else "table_5_8"]
             measured = {int(r[0]): r for r in block[bridge.table_key]}
@@ -248,7 +285,7 @@ def nearest_mph(speed: float) -> int:
 def reduced_rows(
     bridge: str,
     folders: Sequence[str | Path],
-    quantities: Sequence[str] = ("dlf", "ddf", "rbm"),
+    quantities: Sequence[str] = QUANTITIES,
     location: str | None = None,
 ) -> list[Measured]:
     """The measured rows of ``railbridge field reduce`` output folders of one bridge, made as
@@ -286,11 +323,12 @@ def reduced_rows(
         return number
 
     found: list[Measured] = []
-    if "rbm" in quantities:
+    crawl_keys = {"rbm": "rigid_body_movement_m", "peak": "maximum_m"}
+    for quantity in (q for q in CRAWL_QUANTITIES if q in quantities):
         for rail, side in ((1, "left"), (2, "right")):
-            rigid = value(crawl, "displacement", rail, "rigid_body_movement_m")
-            if rigid is not None and rigid > 0.0:
-                found.append(Measured(Row(bridge, "rbm", side, 1), rigid, math.nan))
+            number = value(crawl, "displacement", rail, crawl_keys[quantity])
+            if number is not None and number > 0.0:
+                found.append(Measured(Row(bridge, quantity, side, 1), number, math.nan))
     seen: dict[int, Path] = {}
     for record in runs:
         mph = round(record.speed / MPH, 2)
@@ -377,8 +415,12 @@ class TrestleModel:
                 gravity=THESIS_GRAVITY,
                 initial="static" if structure.track is not None else "rest",
             )
-            span = summarise(simulate_crossing(scenario)).spans[BRIDGES[bridge].span]
-            self.cache[key] = (*span.ddf, *span.dlf)
+            crossing = simulate_crossing(scenario)
+            index = BRIDGES[bridge].span
+            supports = structure.support_positions
+            midspan = 0.5 * (supports[index] + supports[index + 1])
+            dlf = midspan_load_factors(crossing, index)
+            self.cache[key] = (*net_ddf(crossing, midspan), *dlf)
             self.runs += 1
             if self.progress is not None:
                 shown = ", ".join(f"{k} {v:.4g}" for k, v in values.items())
@@ -393,13 +435,65 @@ class TrestleModel:
             self.cache[key] = rigid_body_movement(structure, train, BRIDGES[bridge].span)
         return self.cache[key]
 
+    def crawl_peak(self, bridge: str, values: Mapping[str, float]) -> tuple[float, ...]:
+        """The crawl-speed largest midspan displacement (m) per chord (:func:`crawl_peak`)."""
+        key = self._key(bridge, values, "peak")
+        if key not in self.cache:
+            structure, train = self._built(bridge, values)
+            self.cache[key] = crawl_peak(structure, train, BRIDGES[bridge].span)
+        return self.cache[key]
+
     def value(self, row: Row, values: Mapping[str, float]) -> float:
         """The model's value of ``row``."""
         side = SIDES.index(row.side)
         if row.quantity == "rbm":
             return self.rigid_body_movement(row.bridge, values)[side]
+        if row.quantity == "peak":
+            return self.crawl_peak(row.bridge, values)[side]
         ddf_dlf = self.factors(row.bridge, values, row.speed)
         return ddf_dlf[side if row.quantity == "ddf" else 2 + side]
+
+
+def net_ddf(crossing: Crossing, midspan: float) -> tuple[float, float]:
+    """Per chord, the DDF of the midspan displacement at ``midspan`` reduced as Table 5.8A's
+    measurements were (:func:`railbridge.results.factors.net_displacement`): the net
+    displacement, peak less the least value while the train passes over midspan, over the
+    same of the quasi-static history (the crawl limit)."""
+    positions = crossing.system.wheels.positions(crossing.time, crossing.speed)
+    window = passing(crossing, midspan, positions)
+    ratios = []
+    for chord in (1, 2):
+        dynamic = net_displacement(crossing.section(midspan, chord=chord), window)
+        quasi = quasi_static_deflection(crossing, midspan, chord, positions)
+        static = net_displacement(quasi, window)
+        ratios.append(dynamic.net / static.net if static.net > 0.0 else math.nan)
+    return ratios[0], ratios[1]
+
+
+def crawl_peak(structure: Structure, train: Train, span: int) -> tuple[float, float]:
+    """The largest quasi-static midspan displacement of ``span`` (0-based) per chord, bents'
+    settlement included, as train 2's static wheel loads (g of the thesis) roll over both
+    rails: what the LVDTs at midspan read at their peak at crawl speed (Table 5.8's net
+    displacement plus Table 5.4's rigid-body movement, as Table 5.6 adds them)."""
+    system = build_structure(structure)
+    wheels = wheel_table(train)
+    loads = np.asarray(wheels.static_loads(THESIS_GRAVITY))
+    supports = structure.support_positions
+    midspan = 0.5 * (supports[span] + supports[span + 1])
+    fronts = np.linspace(-1.0, structure.length + train.length + 1.0, 2401)
+    result = []
+    for chord in (1, 2):
+        deflection = np.zeros(fronts.size)
+        for rail in (1, 2):
+            chosen = wheels.rail == rail
+            positions = fronts[:, None] - wheels.distance[chosen][None, :]
+            inside = (positions >= 0.0) & (positions <= structure.length)
+            clipped = np.clip(positions.ravel(), 0.0, structure.length)
+            line = influence_line(system, midspan, "deflection", clipped, rail, chord)
+            line = np.where(inside.ravel(), line, 0.0).reshape(positions.shape)
+            deflection += np.sum(line * loads[chosen][None, :], axis=1)
+        result.append(float(np.max(deflection)))
+    return result[0], result[1]
 
 
 def rigid_body_movement(structure: Structure, train: Train, span: int) -> tuple[float, float]:
@@ -505,6 +599,7 @@ def fit(
     fixed: Mapping[str, float] | None = None,
     max_evaluations: int = 40,
     relative_step: float = 0.02,
+    screen: int = 0,
 ) -> Fit:
     """Bounded least squares of the relative residuals ``(model - measured) / measured``.
 
@@ -515,6 +610,12 @@ def fit(
     of ~1e-4, which a smaller step would differentiate. Standard errors and correlations come
     from ``(JᵀJ)⁻¹ s²`` at the optimum; warnings name parameters the data cannot separate, a
     rank-deficient Jacobian and parameters that end on a bound.
+
+    With ``screen`` > 0, ``screen`` points of a Halton sequence over the bounds
+    (:func:`screening_points`) are evaluated too; if the best of them has a smaller sum of
+    squares than ``start``, a second descent starts from it, and the better of the two ends
+    is the fit (its ``start`` says which): the model's peaks are not smooth in damping and
+    stiffness, and a descent from the preset alone can end in a local minimum.
     """
     check_start(names, start, bounds)
     fixed = dict(fixed or {})
@@ -544,16 +645,27 @@ def fit(
             columns.append((residuals(shifted) - base) / (shifted[index] - x[index]))
         return np.column_stack(columns)
 
-    result = scipy.optimize.least_squares(
-        residuals,
-        x0,
-        jac=jacobian,
-        bounds=(low, high),
-        x_scale=scale,
-        max_nfev=max_evaluations,
-        xtol=1e-4,
-        ftol=1e-6,
-    )
+    def descend(origin: Array) -> scipy.optimize.OptimizeResult:
+        return scipy.optimize.least_squares(
+            residuals,
+            origin,
+            jac=jacobian,
+            bounds=(low, high),
+            x_scale=scale,
+            max_nfev=max_evaluations,
+            xtol=1e-4,
+            ftol=1e-6,
+        )
+
+    result = descend(x0)
+    if screen > 0:
+        candidates = screening_points(low, high, screen)
+        costs = [float(np.sum(residuals(c) ** 2)) for c in candidates]
+        best = candidates[int(np.argmin(costs))]
+        if min(costs) < float(np.sum(residuals(x0) ** 2)):
+            other = descend(best)
+            if other.cost < result.cost:
+                result, x0 = other, best
     x = np.asarray(result.x, dtype=float)
     final = np.asarray(result.fun, dtype=float)
     matrix = jacobian(x)
@@ -583,6 +695,17 @@ def fit(
         message=str(result.message),
         warnings=tuple(warnings),
     )
+
+
+def screening_points(low: Array, high: Array, count: int) -> list[Array]:
+    """``count`` points of the Halton sequence (unscrambled, so the same every run; its
+    first point, the box's corner, left out) spread over the box ``low``-``high``:
+    logarithmically in a parameter whose bounds are both positive (a scale), linearly in
+    the others."""
+    unit = scipy.stats.qmc.Halton(d=low.size, scramble=False).random(count + 1)[1:]
+    logarithmic = low > 0.0
+    ratio = np.where(logarithmic, high, 1.0) / np.where(logarithmic, low, 1.0)
+    return [np.where(logarithmic, low * ratio**u, low + u * (high - low)) for u in unit]
 
 
 def covariance(
@@ -616,7 +739,10 @@ def covariance(
     inverse = np.linalg.inv(scaled.T @ scaled) / np.outer(norms, norms)
     cov = inverse * variance
     errors = np.sqrt(np.diag(cov))
-    correlation = cov / np.outer(errors, errors)
+    # The correlation is that of the unit-variance covariance: the same, and defined when the
+    # residuals vanish (an exact fit).
+    spread = np.sqrt(np.diag(inverse))
+    correlation = inverse / np.outer(spread, spread)
     for i in range(count):
         for j in range(i + 1, count):
             if abs(correlation[i, j]) > CORRELATION_LIMIT:
@@ -710,14 +836,18 @@ def calibrate(
     bounds: Mapping[str, tuple[float, float]] | None = None,
     name: str = "calibration",
     max_evaluations: int = 40,
+    before: Mapping[str, float] | None = None,
+    screen: int = 0,
 ) -> Calibration:
     """Fit ``names`` to ``fit_rows`` with ``model``, then predict ``predict_rows`` with the
     fitted values (the parameters are the same scales on each bridge's preset, so a fit on
     one bridge predicts the other changing only what its preset holds from its own
     measurements: spans, deck, calibration stiffness, bents sized to its rigid-body
-    movement, damping)."""
+    movement, damping). The *before* values of the rows are the model's at ``before``
+    (default: at the start)."""
     check_parameters(names, model.options.model)
     first = defaults() | dict(start or {})
+    reference = first if before is None else defaults() | dict(before)
     limits = {n: (PARAMETERS[n].lower, PARAMETERS[n].upper) for n in names} | dict(bounds or {})
     fitted = fit(
         lambda values, row: model.value(row, values),
@@ -727,13 +857,18 @@ def calibrate(
         limits,
         fixed={k: v for k, v in first.items() if k not in names},
         max_evaluations=max_evaluations,
+        screen=screen,
     )
     after = first | fitted.parameters
 
     def rows(data: Sequence[Measured]) -> tuple[Prediction, ...]:
         return tuple(
             Prediction(
-                d.row, d.measured, d.thesis, model.value(d.row, first), model.value(d.row, after)
+                d.row,
+                d.measured,
+                d.thesis,
+                model.value(d.row, reference),
+                model.value(d.row, after),
             )
             for d in data
         )
@@ -742,7 +877,12 @@ def calibrate(
 
 
 #: The quantities the validation protocol fits.
-PROTOCOL_QUANTITIES = ("dlf", "ddf", "rbm")
+PROTOCOL_QUANTITIES = QUANTITIES
+#: In protocol (b), the parameters that S2's own crawl-speed measurements (its rigid-body
+#: movement and its largest displacement, what was measured on S2 besides its geometry and
+#: damping) set again after the fit on S3: the bents and the chords' stiffness. The others
+#: (damping as a scale on S2's measured ratio, the joints' fixity) are carried over from S3.
+TRANSFER_REFIT = ("bent_stiffness", "chord_ei")
 
 
 def validation_protocol(
@@ -754,6 +894,7 @@ def validation_protocol(
     start: Mapping[str, float] | None = None,
     bounds: Mapping[str, tuple[float, float]] | None = None,
     max_evaluations: int = 40,
+    screen: int = 0,
 ) -> list[Calibration]:
     """The protocol of the issue, each fit on rows that exclude the predicted ones:
 
@@ -763,8 +904,8 @@ def validation_protocol(
 
     The crawl-speed rigid-body movement (``rbm``, Table 5.4), when among ``quantities``, is
     always in the fit (it is a static measurement, not a prediction of speed)."""
-    dynamic = [q for q in quantities if q != "rbm"]
-    static = [q for q in quantities if q == "rbm"]
+    dynamic = [q for q in quantities if q not in CRAWL_QUANTITIES]
+    static = [q for q in quantities if q in CRAWL_QUANTITIES]
     results = []
 
     def run(
@@ -781,7 +922,17 @@ def validation_protocol(
         )
         predict_rows = measured_rows((bridge_predict,), ("dlf", "ddf"), predict_speeds)
         results.append(
-            calibrate(model, names, fit_rows, predict_rows, start, bounds, label, max_evaluations)
+            calibrate(
+                model,
+                names,
+                fit_rows,
+                predict_rows,
+                start,
+                bounds,
+                label,
+                max_evaluations,
+                screen=screen,
+            )
         )
 
     for case in cases:
@@ -795,7 +946,40 @@ def validation_protocol(
                     (50,),
                 )
         elif case == "b":
-            run("(b) fit S3 10, 30, 50 mph; predict S2", "s3", SPEEDS, "s2", SPEEDS)
+            own = [n for n in TRANSFER_REFIT if n in names] if static else []
+            predict_rows = measured_rows(("s2",), ("dlf", "ddf"), SPEEDS)
+            if progress is not None:
+                progress("protocol (b) fit S3")
+            first = calibrate(
+                model,
+                names,
+                measured_rows(("s3",), dynamic, SPEEDS) + measured_rows(("s3",), static),
+                () if own else predict_rows,
+                start,
+                bounds,
+                "(b) fit S3 10, 30, 50 mph" + ("" if own else "; predict S2"),
+                max_evaluations,
+                screen=screen,
+            )
+            results.append(first)
+            if own:
+                if progress is not None:
+                    progress("protocol (b), S2's crawl rows")
+                transferred = defaults() | dict(start or {}) | first.fitted.parameters
+                results.append(
+                    calibrate(
+                        model,
+                        own,
+                        measured_rows(("s2",), static),
+                        predict_rows,
+                        transferred,
+                        bounds,
+                        f"(b) predict S2: S3's fit, {' and '.join(own)} from S2's crawl rows",
+                        max_evaluations,
+                        before=dict(start or {}),
+                        screen=screen,
+                    )
+                )
         elif case == "c":
             for bridge in ("s3", "s2"):
                 for left_out in SPEEDS:

@@ -66,6 +66,17 @@ PARAMETERS: dict[str, Parameter] = {
             "the line's EI over the span (0: the preset's hinges, large: continuous)",
         ),
         Parameter(
+            "fixity",
+            "ratio",
+            1.0,
+            0.0,
+            1.0,
+            "fixity factor r = 1/(1 + 3EI/(kL)) of every stringer joint that the preset makes "
+            "continuous over a bent (Monforton and Wu 1963): a rotational spring k there "
+            "(1: the preset's continuous stringer, 0: a hinge, so that a lapped chord becomes "
+            "butted simple spans)",
+        ),
+        Parameter(
             "vehicle_damping",
             "ratio",
             0.0,
@@ -78,5 +89,12 @@ PARAMETERS: dict[str, Parameter] = {
 }
 
 
+#: The quantities measured at crawl speed only (1 mph), in metres: the rigid-body movement
+#: (Table 5.4) and the largest midspan displacement, the net displacement plus the rigid-body
+#: movement (Tables 5.8 and 5.4, added as Table 5.6 adds them).
+CRAWL_QUANTITIES = ("rbm", "peak")
+#: Every quantity that can be fitted: the DLF (Table 5.7A), the DDF (5.8A) and the crawl ones.
+QUANTITIES = ("dlf", "ddf", *CRAWL_QUANTITIES)
+
 #: The parameters the validation protocol fits by default.
-PROTOCOL_PARAMETERS = ("bent_stiffness", "damping", "chord_ei")
+PROTOCOL_PARAMETERS = ("bent_stiffness", "damping", "chord_ei", "fixity")

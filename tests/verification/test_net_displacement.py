@@ -1,0 +1,111 @@
+"""The field tests' reduction of a displacement history, applied to the model's.
+
+Uppal (1990), Section 5.1.3, takes the rigid-body movement as "the minimum value of
+displacement from the vertical displacement versus time plots" while the train passes, and
+Table 5.8's net displacement as the peak less it. ``railbridge.results.factors`` reduces a
+model history the same way (:func:`~railbridge.results.factors.net_displacement` over the
+window of :func:`~railbridge.results.factors.passing`), so that the model's DDF is
+measured as the test's was. These tests check the window and the reduction against the
+closed form of two static forces crossing a simple span.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from railbridge.assembly.coupled import couple
+from railbridge.assembly.structure import build_structure, static_displacement
+from railbridge.assembly.vehicles import vehicle_blocks
+from railbridge.model.loads import moving_forces
+from railbridge.results.crossing import Crossing
+from railbridge.results.factors import (
+    midspan_load_factors,
+    net_displacement,
+    passing,
+    quasi_static_deflection,
+    summarise,
+)
+from railbridge.solve.coupled_loop import Histories
+from railbridge.verification.structures import G, beam_structure
+
+LENGTH = 8.0  # m
+EI = 2.0e9  # N m^2
+P = 100e3  # N
+
+
+def two_forces_static(spacing: float, step: float) -> Crossing:
+    """Two forces ``P`` ``spacing`` apart crossing a simple span, each instant the static
+    solution (speed 1 m/s: the leading force is at ``time`` m)."""
+    structure = beam_structure((LENGTH,), elements=8, flexural_rigidity=EI, single_beam=True)
+    train = moving_forces([P, P], [spacing], G)
+    system = couple(build_structure(structure), vehicle_blocks(train, G))
+    chords, wheels = system.structure, system.wheels
+    # Integer multiples of the step, so that the instants at whole metres are exact.
+    time = np.arange(round(-1.0 / step), round((LENGTH + spacing + 1.0) / step) + 1) * step
+    u = np.zeros((time.size, system.size))
+    for k, t in enumerate(time):
+        load = chords.load_vector(wheels.positions(t, 1.0), wheels.rail, wheels.static_load)
+        u[k, : chords.size] = static_displacement(chords, load)
+    return Crossing(system, 1.0, step, Histories(time, u, np.zeros_like(u), np.zeros_like(u)))
+
+
+def midspan_deflection(a: float) -> float:
+    """Midspan deflection of a simple span under ``P`` at ``a`` (0 to L)."""
+    a = min(a, LENGTH - a)
+    if a <= 0.0:
+        return 0.0
+    return P * a * (3 * LENGTH**2 - 4 * a**2) / (48 * EI)
+
+
+def test_two_forces_half_a_span_apart_give_the_closed_form_net_displacement() -> None:
+    """Forces L/2 apart: while they pass over midspan (leading one from L/2 to L), the
+    midspan deflection is ``f(L/2 - t) + f(t)``: its least, ``P L³/48EI``, at the window's
+    ends (one force at midspan, the other at a support), its peak 11/8 of that with the forces
+    at L/4 and 3L/4. So the net displacement is 3/8 ``P L³/48EI``. The instants are 1 mm of
+    travel apart and include both ends and the peak, so the sampled values are the closed
+    form to round-off of the static solves (1e-9)."""
+    run = two_forces_static(0.5 * LENGTH, 1e-3)
+    middle = 0.5 * LENGTH
+    window = passing(run, middle)
+    lead = run.time[window]
+    assert lead.min() == pytest.approx(middle, abs=1e-9)
+    assert lead.max() == pytest.approx(LENGTH, abs=1e-9)
+    history = run.section(middle, chord=1)
+    reduced = net_displacement(history, window)
+    unit = P * LENGTH**3 / (48 * EI)
+    assert reduced.peak == pytest.approx(11 / 8 * unit, rel=1e-9)
+    assert reduced.trough == pytest.approx(unit, rel=1e-9)
+    assert reduced.net == pytest.approx(3 / 8 * unit, rel=1e-9)
+    for k in np.flatnonzero(window)[::500]:
+        t = run.time[k]
+        expected = midspan_deflection(t) + midspan_deflection(t - 0.5 * LENGTH)
+        assert history[k] == pytest.approx(expected, rel=1e-9)
+
+
+def test_the_quasi_static_history_of_a_static_crossing_is_the_crossing() -> None:
+    """For a crossing that is static at every instant, the influence-line history is the
+    crossing's own deflection (one linear model, two routes). The line is tabulated every
+    1 cm and interpolated linearly, an error of ``h² η''/8``: 1e-6 of the peak bounds it."""
+    run = two_forces_static(3.0, 0.01)
+    quasi = quasi_static_deflection(run, 0.5 * LENGTH, 1)
+    exact = run.section(0.5 * LENGTH, chord=1)
+    np.testing.assert_allclose(quasi, exact, rtol=0, atol=1e-6 * float(np.max(exact)))
+
+
+def test_an_empty_window_reduces_over_the_whole_history() -> None:
+    """No instant with the train over the gauge: the trough is the record's least value."""
+    reduced = net_displacement(np.array([0.0, 2.0, -1.0]), np.zeros(3, dtype=bool))
+    assert (reduced.peak, reduced.trough, reduced.net) == (2.0, -1.0, 3.0)
+
+
+def test_midspan_load_factors_are_the_summary_ones() -> None:
+    """:func:`midspan_load_factors` is the summary's DLF without the rest of the summary."""
+    from railbridge.model.integration import GeneralizedAlpha
+    from railbridge.presets import load_train
+    from railbridge.verification.structures import crossing
+
+    structure = beam_structure((LENGTH,), elements=8, flexural_rigidity=EI)
+    train = load_train("uppal1990-test-train-2")
+    run = crossing(structure, train, 20.0, 1e-3, GeneralizedAlpha.from_spectral_radius(0.8))
+    assert midspan_load_factors(run, 0) == summarise(run).spans[0].dlf
