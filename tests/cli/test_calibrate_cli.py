@@ -55,6 +55,30 @@ def test_bad_measured_rows_are_one_line(tmp_path: Path, capsys: pytest.CaptureFi
     assert code == 2 and err.count("\n") == 1 and "--measured row 2" in err, err
 
 
+def test_measured_crawl_rows_are_read_at_crawl_speed(tmp_path: Path) -> None:
+    """``--measured`` rows of the crawl quantities (``rbm``, ``peak``, in m) are rows at 1 mph
+    whatever their speed column says, and only the chosen quantities are kept; a quantity
+    that is none of them is refused naming the row and listing the four."""
+    from railbridge.cli.calibrate_command import read_measured
+    from railbridge.errors import InputError
+    from railbridge.studies.calibrate import Row
+
+    path = tmp_path / "rows.csv"
+    path.write_text(
+        "quantity,side,speed_mph,value\npeak,left,1,0.0063\nrbm,right,0,0.0025\n"
+        "ddf,left,30,1.30\nddf,left,50,1.43\n",
+        encoding="utf-8",
+    )
+    rows = read_measured(str(path), "s2", ["peak", "ddf"], (30,))
+    assert [(m.row, m.measured) for m in rows] == [
+        (Row("s2", "peak", "left", 1), 0.0063),
+        (Row("s2", "ddf", "left", 30), 1.30),
+    ]
+    path.write_text("quantity,side,speed_mph,value\nstress,left,1,2.0\n", encoding="utf-8")
+    with pytest.raises(InputError, match="dlf/ddf/rbm/peak"):
+        read_measured(str(path), "s2", ["peak"], (30,))
+
+
 def test_a_small_fit_reports_parameters_rows_and_errors(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -17,12 +17,13 @@ import pytest
 
 from railbridge.studies.calibrate import Measured, ModelOptions, Row, TrestleModel, calibrate
 
-#: Two cases, each of two parameters these rows separate: the span's damping with the
-#: chords' EI, and with the fixity of the lapped stringers' joints. The three together are
-#: not recovered from these rows: the descent from the preset ends in a second minimum
-#: (damping 0.215, EI 0.787, fixity 0.517; rms residual 0.76 % against 0.42 % at the truth)
-#: whose standard errors do not cover the truth (docs/calibration.md).
-TRUTHS = ({"damping": 0.5, "chord_ei": 0.85}, {"damping": 0.5, "fixity": 0.4})
+#: The span's damping with the chords' EI, with the fixity of the lapped stringers' joints,
+#: and all three together (EI and fixity correlate at -0.85 in that fit).
+TRUTHS = (
+    {"damping": 0.5, "chord_ei": 0.85},
+    {"damping": 0.5, "fixity": 0.4},
+    {"damping": 0.5, "chord_ei": 0.85, "fixity": 0.4},
+)
 ROWS = [
     Row("s3", quantity, side, speed)
     for quantity in ("ddf", "dlf")

@@ -188,11 +188,36 @@ def test_parameters_map_onto_the_structure_and_train() -> None:
     assert same == structure
 
 
-def test_fixity_is_the_monforton_wu_factor_of_the_continuous_joints() -> None:
-    """``r = 1 / (1 + 3 EI / (k L))`` (Monforton and Wu 1963): at r = 0.5 the joints the
-    preset makes continuous become springs of k = 3 EI / L; at 0 hinges, so that every
-    stringer line of the lapped chord is butted at every bent; at 1 the preset itself. The
-    preset's hinges stay hinges (``continuity`` is their parameter)."""
+@pytest.mark.parametrize("fixity", [0.0, 0.25, 0.5, 0.9, 1.0])
+def test_fixity_is_the_monforton_wu_factor_of_a_two_span_beam(fixity: float) -> None:
+    """Two equal spans L with P at each midspan: by symmetry each span is simply supported
+    with a moment M at the middle support, and M is ``r`` times the continuous beam's
+    3PL/16, ``r`` being Monforton and Wu's (1963) fixity factor ``1/(1 + 3EI/(R L))``
+    with ``R`` the end's spring to a rigid joint. So the midspan deflection is
+    ``PL³/48EI - M L²/16EI``. Hermite beam elements are nodally exact for point loads at
+    nodes, so the model's deflection (``apply``'s joint, an influence line) is the closed
+    form to round-off: 1e-9."""
+    from railbridge.assembly.structure import build_structure, influence_line
+    from railbridge.model import THESIS_GRAVITY
+    from railbridge.model.loads import moving_forces
+    from railbridge.verification.structures import beam_structure
+
+    length, ei, load = 4.0, 3.0e7, 100e3
+    beam = beam_structure((length, length), elements=8, flexural_rigidity=ei, single_beam=True)
+    train = moving_forces([load], [], THESIS_GRAVITY)
+    fitted, _ = apply(beam, train, {"fixity": fixity})
+    system = build_structure(fitted)
+    at = np.array([0.5 * length, 1.5 * length])
+    line = influence_line(system, 0.5 * length, "deflection", at, rail=1, chord=1)
+    moment = fixity * 3.0 * load * length / 16.0
+    expected = load * length**3 / (48 * ei) - moment * length**2 / (16 * ei)
+    assert float(np.sum(load * line)) == pytest.approx(expected, rel=1e-9)
+
+
+def test_fixity_leaves_the_preset_hinges_and_takes_the_scaled_ei() -> None:
+    """On the lapped preset, ``fixity`` turns only the joints the preset makes continuous
+    into springs, of ``k = 1.5 (EI/L) r/(1 - r)`` with the line's scaled EI; the preset's
+    hinges stay hinges (``continuity`` is their parameter); at 0 every joint is a hinge."""
     from railbridge.presets import load_train
     from railbridge.presets.structures import load_structure
 
@@ -208,7 +233,7 @@ def test_fixity_is_the_monforton_wu_factor_of_the_continuous_joints() -> None:
                 if before.kind == "continuous":
                     assert joint.kind == "spring"
                     assert joint.rotational_stiffness == pytest.approx(
-                        3.0 * line_ei / mean_span, rel=1e-12
+                        1.5 * line_ei / mean_span, rel=1e-12
                     )
                 else:
                     assert joint == before
@@ -268,9 +293,10 @@ def test_a_parameter_with_an_error_larger_than_itself_is_flagged() -> None:
 
 def test_screening_starts_the_descent_in_the_better_basin() -> None:
     """``f(a) = (a² - 1)² + 0.2 (a + 1)²`` has its global minimum, 0, at a = -1 and a local
-    one near a = 0.95. From a = 1.2 the descent ends in the local one; with eight Halton
-    points over the bounds it starts from the best of them and ends at -1 (to the 1e-3 of
-    the descent's tolerances)."""
+    one at a = 0.887 (the root of 4a² - 4a + 0.4 = 0 with a > 1/2). From a = 1.2 the
+    descent ends in the local one; with eight Halton points over the bounds a second descent
+    starts from the best of them, ends at -1 (to the 1e-3 of the descent's tolerances) and is
+    kept."""
 
     def double_well(values: Mapping[str, float], row: Row) -> float:
         a = values["a"]

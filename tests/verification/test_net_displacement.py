@@ -74,8 +74,9 @@ def test_two_forces_half_a_span_apart_give_the_closed_form_net_displacement() ->
     history = run.section(middle, chord=1)
     reduced = net_displacement(history, window)
     unit = P * LENGTH**3 / (48 * EI)
+    assert reduced is not None
     assert reduced.peak == pytest.approx(11 / 8 * unit, rel=1e-9)
-    assert reduced.trough == pytest.approx(unit, rel=1e-9)
+    assert reduced.rigid_body_movement == pytest.approx(unit, rel=1e-9)
     assert reduced.net == pytest.approx(3 / 8 * unit, rel=1e-9)
     for k in np.flatnonzero(window)[::500]:
         t = run.time[k]
@@ -93,19 +94,52 @@ def test_the_quasi_static_history_of_a_static_crossing_is_the_crossing() -> None
     np.testing.assert_allclose(quasi, exact, rtol=0, atol=1e-6 * float(np.max(exact)))
 
 
-def test_an_empty_window_reduces_over_the_whole_history() -> None:
-    """No instant with the train over the gauge: the trough is the record's least value."""
-    reduced = net_displacement(np.array([0.0, 2.0, -1.0]), np.zeros(3, dtype=bool))
-    assert (reduced.peak, reduced.trough, reduced.net) == (2.0, -1.0, 3.0)
+def test_an_uplift_is_no_rigid_body_movement_and_an_empty_window_no_reduction() -> None:
+    """A history that lifts (negative) while the train passes has no rigid-body movement: the
+    movement is a settlement, not below zero, as ``field reduce`` takes it; a window with no
+    instant in it gives no reduction."""
+    history = np.array([0.0, 2.0, -1.0, 1.0])
+    reduced = net_displacement(history, np.array([False, True, True, True]))
+    assert reduced is not None
+    assert (reduced.peak, reduced.rigid_body_movement, reduced.net) == (2.0, 0.0, 2.0)
+    settled = net_displacement(history, np.array([False, True, False, True]))
+    assert settled is not None and settled.rigid_body_movement == 1.0
+    assert net_displacement(history, np.zeros(4, dtype=bool)) is None
 
 
-def test_midspan_load_factors_are_the_summary_ones() -> None:
-    """:func:`midspan_load_factors` is the summary's DLF without the rest of the summary."""
+def test_midspan_load_factors_are_the_summary_ones_on_every_span() -> None:
+    """:func:`midspan_load_factors` is the summary's DLF without the rest of the summary, on
+    each span of a three-span beam (the calibration reads the middle one)."""
     from railbridge.model.integration import GeneralizedAlpha
     from railbridge.presets import load_train
     from railbridge.verification.structures import crossing
 
-    structure = beam_structure((LENGTH,), elements=8, flexural_rigidity=EI)
+    structure = beam_structure((3.5, 3.5, 3.5), elements=6, flexural_rigidity=EI)
     train = load_train("uppal1990-test-train-2")
     run = crossing(structure, train, 20.0, 1e-3, GeneralizedAlpha.from_spectral_radius(0.8))
-    assert midspan_load_factors(run, 0) == summarise(run).spans[0].dlf
+    summary = summarise(run)
+    for span in range(3):
+        assert midspan_load_factors(run, span) == summary.spans[span].dlf
+
+
+def test_the_net_ddf_of_a_static_crossing_is_one() -> None:
+    """A crossing that is static at every instant is its own crawl limit: its net DDF at the
+    middle span's midspan of a three-span beam is 1 on the chord that carries the load, and
+    NaN on the single beam's empty chord 2. The quasi-static history interpolates the
+    influence line tabulated every 1 cm (about 1e-6 of the peak, above) and the net is a
+    difference of two such values, so the ratio is held to 1e-4 (it is 8e-6 off here)."""
+    from railbridge.studies.calibrate import net_ddf
+
+    structure = beam_structure((3.5, 3.5, 3.5), elements=6, flexural_rigidity=EI, single_beam=True)
+    train = moving_forces([P, P], [2.0], G)
+    system = couple(build_structure(structure), vehicle_blocks(train, G))
+    chords, wheels = system.structure, system.wheels
+    time = np.arange(-100, 1351) * 0.01
+    u = np.zeros((time.size, system.size))
+    for k, t in enumerate(time):
+        load = chords.load_vector(wheels.positions(t, 1.0), wheels.rail, wheels.static_load)
+        u[k, : chords.size] = static_displacement(chords, load)
+    run = Crossing(system, 1.0, 0.01, Histories(time, u, np.zeros_like(u), np.zeros_like(u)))
+    first, second = net_ddf(run, 5.25)
+    assert first == pytest.approx(1.0, abs=1e-4)
+    assert np.isnan(second)

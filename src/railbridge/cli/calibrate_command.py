@@ -82,13 +82,15 @@ def register(actions: Any) -> None:
         type=int,
         default=0,
         metavar="N",
-        help="start each fit from the best of the start and N Halton points over the bounds "
-        "(the model's peaks have local minima; default %(default)s: the start alone)",
+        help="also evaluate N Halton points over the bounds; if the best beats the start, "
+        "descend from it too and keep the better fit (the model's peaks have local minima; "
+        "default %(default)s: the start alone)",
     )
     calibrate.add_argument(
         "--protocol",
         help="run the validation protocol cases instead, e.g. a,b,c: (a) fit 10, 30 mph, "
-        "predict 50; (b) fit S3, predict S2; (c) leave one speed out",
+        "predict 50; (b) fit S3, refit S2's bents and EI to its crawl rows, predict S2; "
+        "(c) leave one speed out",
     )
     calibrate.add_argument("--out", help="also write calibration.json and predictions.csv here")
     calibrate.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -163,7 +165,7 @@ def split_records(
     fitted_quantities: list[str],
 ) -> tuple[list[Any], list[Any]]:
     """The rows of ``--records`` fitted (the ``fitted_quantities`` at the ``--on`` speeds,
-    and the rigid-body movement) and predicted (DLF and DDF at the ``--predict`` speeds),
+    and the crawl rows) and predicted (DLF and DDF at the ``--predict`` speeds),
     each speed matched to its record's whole mph; one line naming the option if a speed
     has no record, or a record no speed."""
     from railbridge.studies.calibrate import nearest_mph

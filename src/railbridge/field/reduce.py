@@ -44,6 +44,7 @@ from railbridge.field.static import chord_static_displacement
 from railbridge.field.statistics import dynamic_displacement_factors, share_below_impact
 from railbridge.model.span import Span
 from railbridge.model.train import Train
+from railbridge.results.factors import net_displacement
 
 #: Table 5.2's impact threshold (%).
 IMPACT_THRESHOLD_PERCENT = 30.0
@@ -352,10 +353,10 @@ def _displacement_numbers(
     passing = (time >= first) & (time <= last)
     peak = float(values.max())
     numbers: dict[str, Any] = {}
-    if passing.any():
-        rigid = max(0.0, float(values[passing].min()))
-        numbers["rigid_body_movement_m"] = rigid
-        numbers["net_displacement_m"] = peak - rigid
+    reduced = net_displacement(values, passing)
+    if reduced is not None:
+        numbers["rigid_body_movement_m"] = reduced.rigid_body_movement
+        numbers["net_displacement_m"] = reduced.net
     computed = None
     if span is not None:
         rail = 1 if channel.location.upper().endswith("L") else 2

@@ -240,36 +240,45 @@ def quasi_static_deflection(
 
 @dataclass(frozen=True)
 class NetDisplacement:
-    """A displacement history reduced as the field tests reduced theirs (m): its largest
-    value, its least while the train passes over the gauge (the rigid-body movement, "the
-    minimum value of displacement from the vertical displacement versus time plots", Uppal
-    1990, Section 5.1.3) and their difference, the net displacement (Table 5.8)."""
+    """A displacement history (m, downward positive) reduced as the field tests reduced
+    theirs: its largest value, the rigid-body movement and their difference, the net
+    displacement (Table 5.8). The rigid-body movement is "the minimum value of displacement
+    from the vertical displacement versus time plots" (Uppal 1990, Section 5.1.3), taken here
+    while the train passes over the gauge, and not below zero: a settlement of the supports
+    and play taken up, which an uplift between axles does not make negative."""
 
     peak: float
-    trough: float
+    rigid_body_movement: float
 
     @property
     def net(self) -> float:
-        """The peak less the trough."""
-        return self.peak - self.trough
+        """The peak less the rigid-body movement."""
+        return self.peak - self.rigid_body_movement
 
 
-def passing(crossing: Crossing, position: float, positions: Array | None = None) -> Array:
+def passing(
+    crossing: Crossing, position: float, positions: Array | None = None
+) -> NDArray[np.bool_]:
     """At every time of ``crossing``: whether the train is passing over ``position``, from its
     first wheel's arrival there to its last wheel's (as ``railbridge field reduce`` takes a
     record's window)."""
     if positions is None:
         positions = crossing.system.wheels.positions(crossing.time, crossing.speed)
-    mask: Array = (positions.max(axis=1) >= position) & (positions.min(axis=1) <= position)
+    mask: NDArray[np.bool_] = (positions.max(axis=1) >= position) & (
+        positions.min(axis=1) <= position
+    )
     return mask
 
 
-def net_displacement(history: Array, window: Array) -> NetDisplacement:
-    """``history`` reduced over ``window`` (:class:`NetDisplacement`); the trough is the
-    history's least over the whole record if the window is empty."""
+def net_displacement(history: Array, window: NDArray[np.bool_]) -> NetDisplacement | None:
+    """``history`` reduced with the rigid-body movement taken over ``window``
+    (:class:`NetDisplacement`); None if the window is empty (no instant with the train
+    over the gauge). ``railbridge field reduce`` reduces a record's displacement channel
+    with it, and :mod:`railbridge.studies.calibrate` the model's history."""
     values = np.asarray(history, dtype=float)
-    inside = values[window] if np.any(window) else values
-    return NetDisplacement(float(np.max(values)), float(np.min(inside)))
+    if not np.any(window):
+        return None
+    return NetDisplacement(float(np.max(values)), max(0.0, float(np.min(values[window]))))
 
 
 def _wheel_loads(

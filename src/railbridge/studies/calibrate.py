@@ -195,15 +195,17 @@ def apply(
 
 
 def _partly_fixed(fixity: float, line_stiffness: float) -> Joint:
-    """The joint of fixity factor ``fixity`` (Monforton and Wu 1963,
-    ``r = 1 / (1 + 3 EI / (k L))``) for a stringer line of ``EI / L = line_stiffness``: the
-    continuous stringer at 1, a hinge at 0, else the rotational spring
-    ``k = 3 (EI / L) r / (1 - r)``."""
+    """The joint of fixity factor ``fixity`` for a stringer line of ``EI / L =
+    line_stiffness``: the continuous stringer at 1, a hinge at 0, else the rotational spring
+    ``k = 1.5 (EI / L) r / (1 - r)``. Monforton and Wu's (1963) factor is
+    ``r = 1 / (1 + 3 EI / (R L))`` for a spring ``R`` from a member's end to a rigid joint;
+    the joint's spring acts on the *relative* rotation of the two stringer ends, and when
+    they turn equally and oppositely (equal spans, equal loads) each end sees ``R = 2 k``."""
     if fixity >= 1.0:
         return CONTINUOUS
     if fixity <= 0.0:
         return HINGE
-    return Joint("spring", 3.0 * line_stiffness * fixity / (1.0 - fixity))
+    return Joint("spring", 1.5 * line_stiffness * fixity / (1.0 - fixity))
 
 
 @dataclass(frozen=True)
@@ -295,7 +297,8 @@ def reduced_rows(
     record, at the speed its reduction used (to 0.01 mph; no two at the same whole mph),
     gives per rail the DLF, the largest wheel load of its load channel over the crawl
     record's, and the DDF, its displacement channel's net displacement over the crawl
-    record's; the crawl record gives the rigid-body movement (m) where it is not zero. Only
+    record's; the crawl record gives the rigid-body movement and the largest displacement
+    (m) where they are not zero. Only
     the channels whose location starts with ``location`` are read, if it is given; a rail
     without the channel gives no row, one with two is refused."""
     if not folders:
@@ -457,8 +460,9 @@ class TrestleModel:
 def net_ddf(crossing: Crossing, midspan: float) -> tuple[float, float]:
     """Per chord, the DDF of the midspan displacement at ``midspan`` reduced as Table 5.8A's
     measurements were (:func:`railbridge.results.factors.net_displacement`): the net
-    displacement, peak less the least value while the train passes over midspan, over the
-    same of the quasi-static history (the crawl limit)."""
+    displacement, the peak less the rigid-body movement (the least value while the train
+    passes over midspan, not below zero), over the same of the quasi-static history (the
+    crawl limit)."""
     positions = crossing.system.wheels.positions(crossing.time, crossing.speed)
     window = passing(crossing, midspan, positions)
     ratios = []
@@ -466,7 +470,10 @@ def net_ddf(crossing: Crossing, midspan: float) -> tuple[float, float]:
         dynamic = net_displacement(crossing.section(midspan, chord=chord), window)
         quasi = quasi_static_deflection(crossing, midspan, chord, positions)
         static = net_displacement(quasi, window)
-        ratios.append(dynamic.net / static.net if static.net > 0.0 else math.nan)
+        if dynamic is None or static is None or not static.net > 0.0:
+            ratios.append(math.nan)  # no passage over midspan, or a chord that carries nothing
+        else:
+            ratios.append(dynamic.net / static.net)
     return ratios[0], ratios[1]
 
 
@@ -523,7 +530,8 @@ def rigid_body_movement(structure: Structure, train: Train, span: int) -> tuple[
 
 @dataclass(frozen=True)
 class Fit:
-    """The outcome of :func:`fit`.
+    """The outcome of :func:`fit` (``start`` is where the kept descent began; ``evaluations``
+    counts that descent's residual evaluations, not the screening's or a discarded one's).
 
     ``standard_errors`` and ``correlation`` are NaN where they cannot be estimated (as many
     rows as parameters, or a rank-deficient Jacobian)."""
@@ -660,9 +668,10 @@ def fit(
     result = descend(x0)
     if screen > 0:
         candidates = screening_points(low, high, screen)
-        costs = [float(np.sum(residuals(c) ** 2)) for c in candidates]
+        costs = np.array([float(np.sum(residuals(c) ** 2)) for c in candidates])
+        costs[~np.isfinite(costs)] = np.inf  # a point where the model fails is no start
         best = candidates[int(np.argmin(costs))]
-        if min(costs) < float(np.sum(residuals(x0) ** 2)):
+        if float(np.min(costs)) < float(np.sum(residuals(x0) ** 2)):
             other = descend(best)
             if other.cost < result.cost:
                 result, x0 = other, best
@@ -882,7 +891,8 @@ PROTOCOL_QUANTITIES = QUANTITIES
 #: movement and its largest displacement, what was measured on S2 besides its geometry and
 #: damping) set again after the fit on S3: the bents and the chords' stiffness. The others
 #: (damping as a scale on S2's measured ratio, the joints' fixity) are carried over from S3.
-TRANSFER_REFIT = ("bent_stiffness", "chord_ei")
+TRANSFER_REFIT = {"bent_stiffness": "rbm", "chord_ei": "peak"}
+"""Each with the crawl row that measures it: it is refitted only when that row is fitted."""
 
 
 def validation_protocol(
@@ -902,8 +912,10 @@ def validation_protocol(
     (b) fit on S3 (all speeds), predict S2 (all speeds);
     (c) per bridge, leave one speed out: fit on the other two, predict it.
 
-    The crawl-speed rigid-body movement (``rbm``, Table 5.4), when among ``quantities``, is
-    always in the fit (it is a static measurement, not a prediction of speed)."""
+    The crawl rows (``rbm``, Table 5.4; ``peak``, Tables 5.8 + 5.4), when among
+    ``quantities``, are always in the fit: they are static measurements, not predictions of
+    speed. (b) is two fits: S3's, then :data:`TRANSFER_REFIT` fitted again to S2's crawl
+    rows alone, S3's other values kept; S2 is predicted with the second."""
     dynamic = [q for q in quantities if q not in CRAWL_QUANTITIES]
     static = [q for q in quantities if q in CRAWL_QUANTITIES]
     results = []
@@ -946,7 +958,7 @@ def validation_protocol(
                     (50,),
                 )
         elif case == "b":
-            own = [n for n in TRANSFER_REFIT if n in names] if static else []
+            own = [n for n, row in TRANSFER_REFIT.items() if n in names and row in static]
             predict_rows = measured_rows(("s2",), ("dlf", "ddf"), SPEEDS)
             if progress is not None:
                 progress("protocol (b) fit S3")
