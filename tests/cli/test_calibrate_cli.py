@@ -128,6 +128,8 @@ def test_a_small_fit_reports_parameters_rows_and_errors(
     ]
     predicted = {p["row"]: p for p in calibration["predicted"]}
     assert predicted["S3 DDF right 50 mph"]["thesis"] == pytest.approx(4.50 / 3.76)
+    assert all(p["after_standard_error"] > 0.0 for p in calibration["predicted"])
+    assert all(p["after_standard_error"] is None for p in calibration["fitted_on"])
     assert set(calibration["mae_predicted_percent"]) == {"S3 5.7A", "S3 5.8A"}
     assert (tmp_path / "out" / "calibration.json").is_file()
     assert (tmp_path / "out" / "predictions.csv").read_text().count("\n") == 2 + 4 + 1

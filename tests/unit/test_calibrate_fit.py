@@ -323,3 +323,34 @@ def test_screening_points_fill_the_box_logarithmically_for_scales() -> None:
     assert points[0, 1] == pytest.approx(1 / 3, rel=1e-12)
     assert np.median(points[:, 0]) == pytest.approx(0.5, rel=0.1)  # geometric middle of 0.05-5
     np.testing.assert_array_equal(points, np.array(screening_points(low, high, 64)))
+
+
+def test_prediction_errors_match_the_scatter_of_refitted_predictions() -> None:
+    """The delta-method standard error of a prediction (``prediction_error``) against Monte
+    Carlo: 400 noisy data sets of the line ``a + b s`` (1 % noise, six rows), each fitted and
+    used to predict an extrapolated row. For a model linear in its parameters the delta
+    method is exact but for the noise in ``s²``, so the mean reported error must match the
+    predictions' scatter; 15 % allows the sampling error of a 400-sample standard deviation
+    (about 4 %) and the bias of the mean of square roots of ``s²`` (about 5 % at four degrees
+    of freedom)."""
+    from railbridge.studies.calibrate import prediction_error
+
+    def line(values: Mapping[str, float], row: Row) -> float:
+        return values["a"] + values["b"] * SPEED[row]
+
+    truth = {"a": 1.0, "b": 0.3}
+    bounds = {"a": (0.0, 5.0), "b": (-5.0, 5.0)}
+    target = Row("s2", "ddf", "left", 80)
+    SPEED.setdefault(target, 1.6)
+    rng = np.random.default_rng(11)
+    predicted, errors = [], []
+    for _ in range(400):
+        data = [
+            Measured(r, line(truth, r) * (1.0 + 0.01 * rng.standard_normal()), np.nan) for r in ROWS
+        ]
+        result = fit(line, data, ["a", "b"], truth, bounds, relative_step=1e-4)
+        values = result.parameters
+        predicted.append(line(values, target))
+        errors.append(prediction_error(lambda v: line(v, target), result, values, bounds, 1e-4))
+    scatter = float(np.std(predicted, ddof=1))
+    assert float(np.mean(errors)) == pytest.approx(scatter, rel=0.15)

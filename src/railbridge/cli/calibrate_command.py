@@ -380,12 +380,16 @@ def print_calibration(result: Any) -> None:
             continue
         print(
             f"  {title}: {'row':24s} {'measured':>9s} {'thesis':>8s} {'before':>8s} {'after':>8s}"
+            + ("  +/- (standard error)" if title == "predicted rows" else "")
         )
         for p in rows:
             scale, unit = (1e3, " mm") if p.row.quantity in CRAWL_QUANTITIES else (1.0, "")
+            error = (
+                "" if math.isnan(p.after_standard_error) else f" +/- {p.after_standard_error:.4f}"
+            )
             print(
                 f"  {'':{len(title) + 1}s} {p.row.label() + unit:24s} {scale * p.measured:9.4f} "
-                f"{scale * p.thesis:8.4f} {scale * p.before:8.4f} {scale * p.after:8.4f}"
+                f"{scale * p.thesis:8.4f} {scale * p.before:8.4f} {scale * p.after:8.4f}{error}"
             )
         for table, mae in mean_absolute_errors(rows).items():
             print(
@@ -403,7 +407,17 @@ def write_calibration(folder: Path, document: dict[str, Any]) -> None:
     with path.open("w", newline="", encoding="utf-8") as stream:
         writer = csv.writer(stream)
         writer.writerow(
-            ["calibration", "role", "row", "table", "measured", "thesis", "before", "after"]
+            [
+                "calibration",
+                "role",
+                "row",
+                "table",
+                "measured",
+                "thesis",
+                "before",
+                "after",
+                "after_standard_error",
+            ]
         )
         for calibration in document["calibrations"]:
             for role in ("fitted_on", "predicted"):
@@ -418,6 +432,7 @@ def write_calibration(folder: Path, document: dict[str, Any]) -> None:
                             p["thesis"],
                             p["before"],
                             p["after"],
+                            p["after_standard_error"],
                         ]
                     )
     print(f"wrote {path}", file=sys.stderr)

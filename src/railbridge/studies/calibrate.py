@@ -772,6 +772,9 @@ class Prediction:
     thesis: float
     before: float
     after: float
+    after_standard_error: float = math.nan
+    """The standard error of ``after`` that the fitted parameters' covariance implies
+    (:func:`prediction_error`; NaN where the covariance is not estimated)."""
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready (NaN as None)."""
@@ -785,9 +788,38 @@ class Prediction:
                     ("thesis", self.thesis),
                     ("before", self.before),
                     ("after", self.after),
+                    ("after_standard_error", self.after_standard_error),
                 )
             },
         }
+
+
+def prediction_error(
+    evaluate: Callable[[Mapping[str, float]], float],
+    fitted: Fit,
+    values: Mapping[str, float],
+    bounds: Mapping[str, tuple[float, float]],
+    relative_step: float = 0.02,
+) -> float:
+    """The standard error of ``evaluate(values)`` propagated from ``fitted``'s covariance by
+    the delta method, ``σ² = gᵀ C g``, with ``g`` the forward-difference gradient in the
+    fitted parameters (the fit's own steps: ``relative_step`` of each parameter's scale,
+    inward from an upper bound). NaN if the covariance is not estimated. Like the
+    parameters' own errors it is linearised at the minimum the fit found."""
+    errors = np.array(fitted.standard_errors, dtype=float)
+    correlation = np.array(fitted.correlation, dtype=float)
+    if errors.size == 0 or not (np.all(np.isfinite(errors)) and np.all(np.isfinite(correlation))):
+        return math.nan
+    covariance_matrix = correlation * np.outer(errors, errors)
+    base = evaluate(values)
+    gradient = np.zeros(errors.size)
+    for index, (name, start) in enumerate(zip(fitted.names, fitted.start, strict=True)):
+        low, high = bounds[name]
+        step = relative_step * max(abs(start), 0.05 * (high - low))
+        here = values[name]
+        there = here + step if here + step <= high else here - step
+        gradient[index] = (evaluate(dict(values) | {name: there}) - base) / (there - here)
+    return float(np.sqrt(max(0.0, float(gradient @ covariance_matrix @ gradient))))
 
 
 def mean_absolute_errors(predictions: Sequence[Prediction]) -> dict[str, dict[str, float]]:
@@ -870,7 +902,10 @@ def calibrate(
     )
     after = first | fitted.parameters
 
-    def rows(data: Sequence[Measured]) -> tuple[Prediction, ...]:
+    def of_row(row: Row) -> Callable[[Mapping[str, float]], float]:
+        return lambda values: model.value(row, values)
+
+    def rows(data: Sequence[Measured], errors: bool) -> tuple[Prediction, ...]:
         return tuple(
             Prediction(
                 d.row,
@@ -878,11 +913,14 @@ def calibrate(
                 d.thesis,
                 model.value(d.row, reference),
                 model.value(d.row, after),
+                prediction_error(of_row(d.row), fitted, after, limits)
+                if errors and fitted.names
+                else math.nan,
             )
             for d in data
         )
 
-    return Calibration(name, fitted, rows(fit_rows), rows(predict_rows))
+    return Calibration(name, fitted, rows(fit_rows, False), rows(predict_rows, True))
 
 
 #: The quantities the validation protocol fits.
