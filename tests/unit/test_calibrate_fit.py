@@ -328,20 +328,21 @@ def test_screening_points_fill_the_box_logarithmically_for_scales() -> None:
 def test_prediction_errors_match_the_scatter_of_refitted_predictions() -> None:
     """The delta-method standard error of a prediction (``prediction_error``) against Monte
     Carlo: 400 noisy data sets of the line ``a + b s`` (1 % noise, six rows), each fitted and
-    used to predict an extrapolated row. For a model linear in its parameters the delta
-    method is exact but for the noise in ``s²``, so the mean reported error must match the
-    predictions' scatter; 15 % allows the sampling error of a 400-sample standard deviation
-    (about 4 %) and the bias of the mean of square roots of ``s²`` (about 5 % at four degrees
-    of freedom)."""
+    used to predict an extrapolated row (s = 1.6). For a model linear in its parameters the
+    delta method is exact but for the noise in ``s²``, so the mean reported error must match
+    the predictions' scatter; 15 % allows the sampling error of a 400-sample standard
+    deviation (about 4 %) and the bias of the mean of square roots of ``s²`` (about 5 % at
+    four degrees of freedom)."""
     from railbridge.studies.calibrate import prediction_error
 
     def line(values: Mapping[str, float], row: Row) -> float:
         return values["a"] + values["b"] * SPEED[row]
 
+    def target(values: Mapping[str, float]) -> float:
+        return values["a"] + values["b"] * 1.6
+
     truth = {"a": 1.0, "b": 0.3}
     bounds = {"a": (0.0, 5.0), "b": (-5.0, 5.0)}
-    target = Row("s2", "ddf", "left", 80)
-    SPEED.setdefault(target, 1.6)
     rng = np.random.default_rng(11)
     predicted, errors = [], []
     for _ in range(400):
@@ -349,8 +350,32 @@ def test_prediction_errors_match_the_scatter_of_refitted_predictions() -> None:
             Measured(r, line(truth, r) * (1.0 + 0.01 * rng.standard_normal()), np.nan) for r in ROWS
         ]
         result = fit(line, data, ["a", "b"], truth, bounds, relative_step=1e-4)
-        values = result.parameters
-        predicted.append(line(values, target))
-        errors.append(prediction_error(lambda v: line(v, target), result, values, bounds, 1e-4))
+        predicted.append(target(result.parameters))
+        errors.append(prediction_error(target, result, result.parameters, bounds))
     scatter = float(np.std(predicted, ddof=1))
     assert float(np.mean(errors)) == pytest.approx(scatter, rel=0.15)
+
+
+def test_no_prediction_error_where_the_fit_cannot_give_one() -> None:
+    """A parameter on a bound (its uncertainty means nothing) or a row that is not finite
+    gives NaN, not a number that looks like an answer."""
+    from railbridge.studies.calibrate import prediction_error
+
+    def line(values: Mapping[str, float], row: Row) -> float:
+        return values["a"] + values["b"] * SPEED[row]
+
+    rng = np.random.default_rng(5)
+    truth = {"a": 1.0, "b": 0.3}
+    data = [Measured(r, line(truth, r) * (1 + 0.01 * rng.standard_normal()), np.nan) for r in ROWS]
+    free = fit(line, data, ["a", "b"], truth, {"a": (0.0, 5.0), "b": (-5.0, 5.0)})
+    assert np.isfinite(
+        prediction_error(lambda v: v["a"], free, free.parameters, {"a": (0, 5), "b": (-5, 5)})
+    )
+    assert np.isnan(
+        prediction_error(lambda v: np.nan, free, free.parameters, {"a": (0, 5), "b": (-5, 5)})
+    )
+    pinned = fit(line, data, ["a", "b"], {"a": 1.0, "b": 0.1}, {"a": (0.0, 5.0), "b": (0.0, 0.1)})
+    assert pinned.on_bound == ("b",)
+    assert np.isnan(
+        prediction_error(lambda v: v["a"], pinned, pinned.parameters, {"a": (0, 5), "b": (0, 0.1)})
+    )

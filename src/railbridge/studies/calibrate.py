@@ -547,6 +547,10 @@ class Fit:
     evaluations: int
     message: str
     warnings: tuple[str, ...]
+    steps: tuple[float, ...] = ()
+    """The Jacobian's forward-difference step of each parameter."""
+    on_bound: tuple[str, ...] = ()
+    """The parameters that ended on a bound (their uncertainty is not meaningful)."""
 
     @property
     def parameters(self) -> dict[str, float]:
@@ -679,6 +683,7 @@ def fit(
     final = np.asarray(result.fun, dtype=float)
     matrix = jacobian(x)
     errors, correlation, warnings = covariance(matrix, final, list(names))
+    bounded: list[str] = []
     for index, name in enumerate(names):
         if errors[index] > abs(x[index]):
             warnings.append(
@@ -687,6 +692,7 @@ def fit(
             )
         span = high[index] - low[index]
         if x[index] - low[index] < 1e-3 * span or high[index] - x[index] < 1e-3 * span:
+            bounded.append(name)
             warnings.append(
                 f"{name} ended on a bound ({x[index]:.4g}; bounds {low[index]:g}-{high[index]:g}):"
                 " its uncertainty is not meaningful; the data push it past the bound"
@@ -703,6 +709,8 @@ def fit(
         evaluations=int(result.nfev),
         message=str(result.message),
         warnings=tuple(warnings),
+        steps=tuple(float(relative_step * v) for v in scale),
+        on_bound=tuple(bounded),
     )
 
 
@@ -799,27 +807,34 @@ def prediction_error(
     fitted: Fit,
     values: Mapping[str, float],
     bounds: Mapping[str, tuple[float, float]],
-    relative_step: float = 0.02,
 ) -> float:
     """The standard error of ``evaluate(values)`` propagated from ``fitted``'s covariance by
     the delta method, ``σ² = gᵀ C g``, with ``g`` the forward-difference gradient in the
-    fitted parameters (the fit's own steps: ``relative_step`` of each parameter's scale,
-    inward from an upper bound). NaN if the covariance is not estimated. Like the
-    parameters' own errors it is linearised at the minimum the fit found."""
+    fitted parameters (the fit's own Jacobian steps, inward from an upper bound). NaN if
+    the covariance is not estimated, if a parameter ended on a bound (its uncertainty means
+    nothing there) or if the row or a step of it is not finite. Like the parameters' own
+    errors it is linearised at the minimum the fit found, and it leaves out the scatter of
+    the rows about the model."""
     errors = np.array(fitted.standard_errors, dtype=float)
     correlation = np.array(fitted.correlation, dtype=float)
-    if errors.size == 0 or not (np.all(np.isfinite(errors)) and np.all(np.isfinite(correlation))):
+    if (
+        errors.size == 0
+        or fitted.on_bound
+        or len(fitted.steps) != errors.size
+        or not (np.all(np.isfinite(errors)) and np.all(np.isfinite(correlation)))
+    ):
         return math.nan
     covariance_matrix = correlation * np.outer(errors, errors)
     base = evaluate(values)
     gradient = np.zeros(errors.size)
-    for index, (name, start) in enumerate(zip(fitted.names, fitted.start, strict=True)):
-        low, high = bounds[name]
-        step = relative_step * max(abs(start), 0.05 * (high - low))
+    for index, (name, step) in enumerate(zip(fitted.names, fitted.steps, strict=True)):
         here = values[name]
-        there = here + step if here + step <= high else here - step
+        there = here + step if here + step <= bounds[name][1] else here - step
         gradient[index] = (evaluate(dict(values) | {name: there}) - base) / (there - here)
-    return float(np.sqrt(max(0.0, float(gradient @ covariance_matrix @ gradient))))
+    variance = float(gradient @ covariance_matrix @ gradient)
+    if not (math.isfinite(base) and math.isfinite(variance)):
+        return math.nan
+    return math.sqrt(max(0.0, variance))
 
 
 def mean_absolute_errors(predictions: Sequence[Prediction]) -> dict[str, dict[str, float]]:
@@ -879,13 +894,16 @@ def calibrate(
     max_evaluations: int = 40,
     before: Mapping[str, float] | None = None,
     screen: int = 0,
+    prediction_errors: bool = True,
 ) -> Calibration:
     """Fit ``names`` to ``fit_rows`` with ``model``, then predict ``predict_rows`` with the
     fitted values (the parameters are the same scales on each bridge's preset, so a fit on
     one bridge predicts the other changing only what its preset holds from its own
     measurements: spans, deck, calibration stiffness, bents sized to its rigid-body
     movement, damping). The *before* values of the rows are the model's at ``before``
-    (default: at the start)."""
+    (default: at the start). ``prediction_errors`` False leaves the predicted rows without
+    a standard error: for parameters carried over from another fit, whose uncertainty the
+    fit here does not hold."""
     check_parameters(names, model.options.model)
     first = defaults() | dict(start or {})
     reference = first if before is None else defaults() | dict(before)
@@ -920,7 +938,7 @@ def calibrate(
             for d in data
         )
 
-    return Calibration(name, fitted, rows(fit_rows, False), rows(predict_rows, True))
+    return Calibration(name, fitted, rows(fit_rows, False), rows(predict_rows, prediction_errors))
 
 
 #: The quantities the validation protocol fits.
@@ -1028,6 +1046,7 @@ def validation_protocol(
                         max_evaluations,
                         before=dict(start or {}),
                         screen=screen,
+                        prediction_errors=False,
                     )
                 )
         elif case == "c":

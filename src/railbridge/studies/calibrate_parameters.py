@@ -71,10 +71,12 @@ PARAMETERS: dict[str, Parameter] = {
             1.0,
             0.0,
             1.0,
-            "fixity factor r = 1/(1 + 3EI/(kL)) of every stringer joint that the preset makes "
-            "continuous over a bent (Monforton and Wu 1963): a rotational spring k there "
-            "(1: the preset's continuous stringer, 0: a hinge, so that a lapped chord becomes "
-            "butted simple spans)",
+            "fixity factor r = 1/(1 + 3EI/(RL)) (Monforton and Wu 1963; R a member end's "
+            "spring to a rigid joint) of every stringer joint that the preset makes continuous "
+            "over a bent: there a spring k = 1.5 (EI/L) r/(1 - r) on the relative rotation of "
+            "the two stringer ends (each end of two equal, equally loaded spans sees R = 2k); "
+            "1: the preset's continuous stringer, 0: a hinge, so that a lapped chord becomes "
+            "butted simple spans",
         ),
         Parameter(
             "vehicle_damping",
