@@ -432,18 +432,23 @@ class TrestleModel:
 
     def rigid_body_movement(self, bridge: str, values: Mapping[str, float]) -> tuple[float, ...]:
         """The crawl-speed rigid-body movement (m) per chord (:func:`rigid_body_movement`)."""
-        key = self._key(bridge, values, "rbm")
-        if key not in self.cache:
-            structure, train = self._built(bridge, values)
-            self.cache[key] = rigid_body_movement(structure, train, BRIDGES[bridge].span)
-        return self.cache[key]
+        return self._crawl(bridge, values, "rbm", rigid_body_movement)
 
     def crawl_peak(self, bridge: str, values: Mapping[str, float]) -> tuple[float, ...]:
         """The crawl-speed largest midspan displacement (m) per chord (:func:`crawl_peak`)."""
-        key = self._key(bridge, values, "peak")
+        return self._crawl(bridge, values, "peak", crawl_peak)
+
+    def _crawl(
+        self,
+        bridge: str,
+        values: Mapping[str, float],
+        quantity: str,
+        compute: Callable[[Structure, Train, int], tuple[float, float]],
+    ) -> tuple[float, ...]:
+        key = self._key(bridge, values, quantity)
         if key not in self.cache:
             structure, train = self._built(bridge, values)
-            self.cache[key] = crawl_peak(structure, train, BRIDGES[bridge].span)
+            self.cache[key] = compute(structure, train, BRIDGES[bridge].span)
         return self.cache[key]
 
     def value(self, row: Row, values: Mapping[str, float]) -> float:
@@ -477,55 +482,52 @@ def net_ddf(crossing: Crossing, midspan: float) -> tuple[float, float]:
     return ratios[0], ratios[1]
 
 
-def crawl_peak(structure: Structure, train: Train, span: int) -> tuple[float, float]:
-    """The largest quasi-static midspan displacement of ``span`` (0-based) per chord, bents'
-    settlement included, as train 2's static wheel loads (g of the thesis) roll over both
-    rails: what the LVDTs at midspan read at their peak at crawl speed (Table 5.8's net
-    displacement plus Table 5.4's rigid-body movement, as Table 5.6 adds them)."""
+def _largest_static(
+    structure: Structure,
+    train: Train,
+    sections: Sequence[tuple[float, float]],
+    positions_count: int,
+) -> tuple[float, float]:
+    """Per chord, the largest of ``Σ w · deflection(x)`` over the ``sections`` ``(x, w)`` as
+    train 2's static wheel loads (g of the thesis) roll over both rails, sampled at
+    ``positions_count`` positions of its front from just before the structure to just past
+    it (influence lines: the quasi-static crawl)."""
     system = build_structure(structure)
     wheels = wheel_table(train)
     loads = np.asarray(wheels.static_loads(THESIS_GRAVITY))
-    supports = structure.support_positions
-    midspan = 0.5 * (supports[span] + supports[span + 1])
-    fronts = np.linspace(-1.0, structure.length + train.length + 1.0, 2401)
+    fronts = np.linspace(-1.0, structure.length + train.length + 1.0, positions_count)
     result = []
     for chord in (1, 2):
-        deflection = np.zeros(fronts.size)
+        total = np.zeros(fronts.size)
         for rail in (1, 2):
             chosen = wheels.rail == rail
             positions = fronts[:, None] - wheels.distance[chosen][None, :]
             inside = (positions >= 0.0) & (positions <= structure.length)
             clipped = np.clip(positions.ravel(), 0.0, structure.length)
-            line = influence_line(system, midspan, "deflection", clipped, rail, chord)
-            line = np.where(inside.ravel(), line, 0.0).reshape(positions.shape)
-            deflection += np.sum(line * loads[chosen][None, :], axis=1)
-        result.append(float(np.max(deflection)))
+            for section, weight in sections:
+                line = influence_line(system, section, "deflection", clipped, rail, chord)
+                line = np.where(inside.ravel(), line, 0.0).reshape(positions.shape)
+                total += weight * np.sum(line * loads[chosen][None, :], axis=1)
+        result.append(float(np.max(total)))
     return result[0], result[1]
+
+
+def crawl_peak(structure: Structure, train: Train, span: int) -> tuple[float, float]:
+    """The largest quasi-static midspan displacement of ``span`` (0-based) per chord, bents'
+    settlement included, as train 2's static wheel loads (g of the thesis) roll over both
+    rails: what the LVDTs at midspan read at their peak at crawl speed (Table 5.8's net
+    displacement plus Table 5.4's rigid-body movement, as Table 5.6 adds them)."""
+    supports = structure.support_positions
+    midspan = 0.5 * (supports[span] + supports[span + 1])
+    return _largest_static(structure, train, [(midspan, 1.0)], 2401)
 
 
 def rigid_body_movement(structure: Structure, train: Train, span: int) -> tuple[float, float]:
     """The largest quasi-static mean settlement of the two supports of ``span`` (0-based) per
     chord, as train 2's static wheel loads (g of the thesis) roll over both rails: what the
     LVDTs at midspan read as rigid-body movement at crawl speed (Table 5.4)."""
-    system = build_structure(structure)
-    wheels = wheel_table(train)
-    loads = np.asarray(wheels.static_loads(THESIS_GRAVITY))
     ends = structure.support_positions[span : span + 2]
-    fronts = np.linspace(-1.0, structure.length + train.length + 1.0, 1201)
-    result = []
-    for chord in (1, 2):
-        settlement = np.zeros(fronts.size)
-        for rail in (1, 2):
-            chosen = wheels.rail == rail
-            positions = fronts[:, None] - wheels.distance[chosen][None, :]
-            inside = (positions >= 0.0) & (positions <= structure.length)
-            for end in ends:
-                clipped = np.clip(positions.ravel(), 0.0, structure.length)
-                line = influence_line(system, end, "deflection", clipped, rail, chord)
-                line = np.where(inside.ravel(), line, 0.0).reshape(positions.shape)
-                settlement += 0.5 * np.sum(line * loads[chosen][None, :], axis=1)
-        result.append(float(np.max(settlement)))
-    return result[0], result[1]
+    return _largest_static(structure, train, [(end, 0.5) for end in ends], 1201)
 
 
 @dataclass(frozen=True)
