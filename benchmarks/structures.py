@@ -7,8 +7,11 @@ Cases (issue: core v2): a 10-span trestle of 14 ft spans, both chords of lapped 
 (four 8 x 16 in each), on pile bents, with 60 m of approach track on each side, and ten
 loaded 286k cars at 40 mph. Each solver is timed on a prefix of the run's steps (the set-up,
 assembly and factorizations, timed apart); the whole run is that per-step time times its
-steps plus the set-up. Then the fast solver's time per step for 1 to 40 spans, to show how
-it grows with the degrees of freedom. Printed: the ratio reference / fast per step.
+steps plus the set-up. Then the same trestle with 1 mm of play at every bent (a nonlinear
+step: the supports are force elements of a Newton iteration), its whole-run time against
+the linear bents' measured just before. Then the fast solver's time per step for 1 to 40
+spans, to show how it grows with the degrees of freedom. Printed: the ratio reference /
+fast per step.
 """
 
 from __future__ import annotations
@@ -46,6 +49,15 @@ def trestle(spans: int, approach: float) -> CrossingScenario:
     )
     train = Train("10 x 286k", tuple(freight_car() for _ in range(10)), (1.5,) * 9)
     return CrossingScenario(replace(structure, track=track), train, 40 * MPH, time_step=1e-3)
+
+
+def with_play(scenario: CrossingScenario, play: float) -> CrossingScenario:
+    """``scenario`` with ``play`` (m) at every pile bent."""
+    structure = scenario.structure
+    supports = tuple(
+        replace(s, play=play) if s.kind == "pile-bent" else s for s in structure.supports
+    )
+    return replace(scenario, structure=replace(structure, supports=supports))
 
 
 def per_step(solver: object, scenario: CrossingScenario, steps: int) -> tuple[float, float]:
@@ -96,6 +108,22 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"  ratio (reference's first steps / fast's whole-run mean, which has more wheels on "
         f"the track): {ref_step / fast_step:.1f}"
+    )
+    # the same trestle with 1 mm of play at every bent: its supports become force elements of
+    # a Newton iteration in each step (docs/structures.md, "Play at the supports")
+    played = with_play(scenario, 1e-3)
+    simulate_crossing(with_play(trestle(1, 20.0), 1e-3))  # compile the nonlinear kernel
+    nonlinear = []
+    for _ in range(1 if quick else 3):
+        start = time.perf_counter()
+        crossing = simulate_crossing(played)
+        nonlinear.append(time.perf_counter() - start)
+    nonlinear.sort()
+    print(
+        f"  with 1 mm of play at the bents ({crossing.system.structure.seats.count} support "
+        f"elements): fast, whole runs {', '.join(f'{t:.2f}' for t in nonlinear)} s, "
+        f"{crossing.histories.iterations / total:.2f} Newton iterations a step; ratio to "
+        f"the linear bents' run: {nonlinear[len(nonlinear) // 2] / wholes[len(wholes) // 2]:.2f}"
     )
     print("fast solver per step against spans (20 m approaches):")
     for spans in (1, 5, 10) if quick else (1, 5, 10, 20, 40):

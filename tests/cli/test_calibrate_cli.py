@@ -29,6 +29,13 @@ BAD = [
     (["--bridge", "s2", "--time-step", "1 s"], "--time-step"),
     (["--bridge", "s2", "--max-evaluations", "0"], "--max-evaluations"),
     (["--bridge", "s2", "--screen", "-1"], "--screen"),
+    (
+        ["--bridge", "s2", "--fit", "irregularity", "--irregularity-class", "7"],
+        "--irregularity-class",
+    ),
+    (["--bridge", "s2", "--fit", "bent_play", "--bounds", "bent_play=-1:2"], "from 0"),
+    (["--bridge", "s2", "--fit", "damping", "--bounds", "damping=0:2"], "above 0"),
+    (["--bridge", "s2", "--fit", "fixity", "--bounds", "fixity=0:2"], "from 0 to 1"),
     (["--protocol", "a,d"], "--protocol"),
     (["--fit", "damping"], "--bridge"),
     (["--bridge", "s2", "--measured", "no-such-file.csv"], "--measured"),

@@ -53,3 +53,24 @@ def test_known_parameters_are_recovered_within_their_uncertainty(
         error = fitted.standard_errors[index]
         assert np.isfinite(error) and error < 0.3 * truth, fitted.as_dict()
         assert abs(fitted.values[index] - truth) < 3.0 * error, fitted.as_dict()
+
+
+def test_bent_play_and_stiffness_are_recovered(model: TrestleModel) -> None:
+    """The bents' play with their stiffness (the play makes the model nonlinear): the rows
+    above and the crawl rigid-body movement per rail, which the two share (the settlement
+    is about ``(1 - r) play + R/k``; the DDFs and DLFs tell them apart). Same noise and
+    criteria."""
+    truths = {"bent_stiffness": 1.5, "bent_play": 1.0}
+    rows = ROWS + [Row("s3", "rbm", side, 1) for side in ("left", "right")]
+    rng = np.random.default_rng(2026)
+    data = [
+        Measured(row, model.value(row, truths) * (1.0 + 0.005 * rng.standard_normal()), np.nan)
+        for row in rows
+    ]
+    result = calibrate(model, tuple(truths), data, [], max_evaluations=20)
+    fitted = result.fitted
+    for name, truth in truths.items():
+        index = fitted.names.index(name)
+        error = fitted.standard_errors[index]
+        assert np.isfinite(error) and error < 0.3 * truth, fitted.as_dict()
+        assert abs(fitted.values[index] - truth) < 3.0 * error, fitted.as_dict()

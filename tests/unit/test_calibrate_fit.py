@@ -172,9 +172,13 @@ def test_parameters_map_onto_the_structure_and_train() -> None:
             "chord_ei": 1.5,
             "continuity": 1.0,
             "vehicle_damping": 0.1,
+            "bent_play": 1.5,
         },
     )
     assert changed.supports[1].stiffness == pytest.approx(0.5 * structure.supports[1].stiffness)
+    bents = [s for s in changed.supports if s.kind == "pile-bent"]
+    assert bents and all(s.play == pytest.approx(1.5e-3) for s in bents)  # mm on the bents
+    assert all(s.play == 0.0 for s in changed.supports if s.kind != "pile-bent")
     assert changed.damping_ratio == pytest.approx(2.0 * structure.damping_ratio)
     line, old = changed.chords[0].lines[0], structure.chords[0].lines[0]
     assert line.flexural_rigidity[0] == pytest.approx(1.5 * old.flexural_rigidity[0])

@@ -196,8 +196,9 @@ class CoupledSystem:
     @property
     def element_count(self) -> int:
         """The force elements of a nonlinear step: the wheels with a degree of freedom, then
-        the wedges."""
-        return int(np.count_nonzero(self.wheels.dof >= 0)) + self.wedges.count
+        the wedges, then the supports' play (:class:`~railbridge.assembly.structure.Seats`)."""
+        wheels = int(np.count_nonzero(self.wheels.dof >= 0))
+        return wheels + self.wedges.count + self.structure.seats.count
 
     def element_laws(self) -> ElementLaws:
         """The laws of the force elements (:mod:`railbridge.assembly.laws`), gathered once
@@ -219,14 +220,20 @@ class CoupledSystem:
             compression_ratio=wedges.compression_ratio,
             extension_ratio=wedges.extension_ratio,
             stick_stiffness=wedges.stick_stiffness,
+            seat_stiffness=np.ascontiguousarray(self.structure.seats.stiffness, dtype=float),
+            seat_play=np.ascontiguousarray(self.structure.seats.play, dtype=float),
         )
 
     @property
     def nonlinear(self) -> bool:
         """Whether a step needs an iteration: a wheel with a degree of freedom on a contact
-        that can separate, or friction (moving forces alone never do)."""
+        that can separate, friction, or a support with play."""
         coupled = bool(np.any(self.wheels.dof >= 0))
-        return (coupled and self.wheels.law != LINEAR) or self.wedges.count > 0
+        return (
+            (coupled and self.wheels.law != LINEAR)
+            or self.wedges.count > 0
+            or self.structure.seats.count > 0
+        )
 
     @property
     def size(self) -> int:

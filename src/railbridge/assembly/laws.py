@@ -114,7 +114,8 @@ def wedge(
 class ElementLaws(NamedTuple):
     """The laws of a system's force elements: its coupled wheels (contact, ``law`` and one
     entry each in ``stiffness`` ... ``static_load``), then its wedges (one entry each in
-    ``control_force`` ... ``stick_stiffness``)."""
+    ``control_force`` ... ``stick_stiffness``), then the supports' play (one entry each in
+    ``seat_stiffness`` and ``seat_play``)."""
 
     law: int
     stiffness: Array
@@ -126,6 +127,20 @@ class ElementLaws(NamedTuple):
     compression_ratio: Array
     extension_ratio: Array
     stick_stiffness: Array
+    seat_stiffness: Array = np.zeros(0)
+    seat_play: Array = np.zeros(0)
+
+
+@njit(cache=True)
+def seat(stiffness: float, play: float, stroke: float) -> tuple[float, float]:  # pragma: no cover
+    """``(φ, ∂φ/∂s)`` of a support's play (:class:`railbridge.assembly.structure.Seats`):
+    ``(1 - r) k`` (``stiffness``) times ``s - play`` above the play, ``s`` below 0, and 0
+    between."""
+    if stroke > play:
+        return stiffness * (stroke - play), stiffness
+    if stroke < 0.0:
+        return stiffness * stroke, stiffness
+    return 0.0, 0.0
 
 
 @njit(cache=True)
@@ -142,8 +157,10 @@ def evaluate(
     """Every element's force on the system and its tangent, in place.
 
     ``stroke`` and ``rate``: each element's compression and its rate (wheels first, then
-    wedges; the wedges' rates are unused); ``slip`` the wedges' slips at the step before.
-    ``force``: ``F - P`` for a wheel, the friction force for a wedge; ``tangent``:
+    wedges, then the supports' play; the rates of the last two are unused); ``slip`` the
+    wedges' slips at the step before.
+    ``force``: ``F - P`` for a wheel, the friction force for a wedge, ``φ`` for a
+    support's play; ``tangent``:
     ``∂/∂δ + rate_factor ∂/∂δ̇`` (``rate_factor = γ/(βΔt)`` within a step, 0 for a static
     state); ``new_slip``: the wedges' slips after it.
     """
@@ -173,6 +190,11 @@ def evaluate(
         force[wheels + e] = value
         tangent[wheels + e] = slope
         new_slip[e] = after
+    first = wheels + laws.control_force.size
+    for b in range(laws.seat_stiffness.size):
+        value, slope = seat(laws.seat_stiffness[b], laws.seat_play[b], stroke[first + b])
+        force[first + b] = value
+        tangent[first + b] = slope
 
 
 @njit(cache=True)

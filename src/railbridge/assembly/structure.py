@@ -21,9 +21,10 @@ vanishes as elements shrink.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, TypeAlias
 
@@ -35,7 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from railbridge.assembly import beam
 from railbridge.assembly.dofs import DofMap
-from railbridge.errors import InputError
+from railbridge.errors import InputError, SimulationError
 from railbridge.model.structure import Structure
 
 Array = NDArray[np.float64]
@@ -207,6 +208,63 @@ def number(structure: Structure, mesh: Mesh) -> Numbering:
 
 
 @dataclass(frozen=True)
+class Seats:
+    """The supports with play (:attr:`railbridge.model.structure.Support.play`), one force
+    element per support and chord: the part of the spring that bears only once the play is
+    taken up. The seated part, ``r k``, is in the structure's stiffness matrix; the element
+    adds ``φ = (1 - r) k (s - play)`` above the play, ``(1 - r) k s`` below 0 (a support
+    lifted from where it rests unloaded bears on all of its stiffness) and nothing between,
+    along its spring's degree of freedom (the chord over the support, or its cap), ``s``
+    that degree of freedom's displacement from the dead-load state (railbridge's
+    displacements are the live load's): a dead band, so that as the play vanishes the
+    spring becomes the linear one.
+
+    Attributes
+    ----------
+    dof:
+        The free index of each element's degree of freedom.
+    stiffness:
+        ``(1 - r) k`` (N/m): what the spring adds once its play is taken up.
+    play:
+        The settlement (m) at which it does.
+    support, chord:
+        Which support (0-based) and chord (1, 2) each element is under.
+    """
+
+    dof: IndexArray
+    stiffness: Array
+    play: Array
+    support: IndexArray
+    chord: IndexArray
+
+    @classmethod
+    def none(cls) -> Seats:
+        """No supports with play."""
+        empty = np.zeros(0)
+        return cls(
+            np.zeros(0, dtype=int), empty, empty, np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+        )
+
+    @property
+    def count(self) -> int:
+        """The number of elements."""
+        return int(self.dof.size)
+
+    def force(self, stroke: ArrayLike) -> Array:
+        """``φ`` at the displacements ``stroke`` (``(..., count)``) of the elements'
+        degrees of freedom."""
+        s = np.asarray(stroke, dtype=float)
+        beyond = np.maximum(0.0, s - self.play) + np.minimum(0.0, s)
+        return np.asarray(self.stiffness * beyond, dtype=float)
+
+    def piece(self, stroke: ArrayLike) -> NDArray[np.int_]:
+        """Which linear piece of the law each stroke is on: -1 below 0, 0 within the play,
+        1 beyond it."""
+        s = np.asarray(stroke, dtype=float)
+        return np.asarray((s > self.play).astype(int) - (s < 0.0).astype(int))
+
+
+@dataclass(frozen=True)
 class StructureSystem:
     """The constant matrices of a structure over its free degrees of freedom.
 
@@ -239,7 +297,10 @@ class StructureSystem:
     element_numbers:
         As :attr:`element_dofs`, over all degrees of freedom (fixed ones included).
     circular_frequency:
-        ``ω₁`` (rad/s), the lowest of the structure.
+        ``ω₁`` (rad/s), the lowest of the structure (with any play taken up).
+    seats:
+        The supports with play, force elements outside the matrices (:class:`Seats`);
+        ``stiffness`` holds their seated part only.
     """
 
     structure: Structure
@@ -259,6 +320,7 @@ class StructureSystem:
     fixed_damping: Sparse
     element_numbers: IndexArray
     circular_frequency: float
+    seats: Seats = dataclasses.field(default_factory=Seats.none)
 
     @property
     def size(self) -> int:
@@ -432,7 +494,7 @@ def _assemble(structure: Structure, mesh: Mesh, numbering: Numbering) -> tuple[S
             if described.kind == "spring" or (
                 described.kind == "pile-bent" and not described.has_cap
             ):
-                add("K", [w], np.array([[described.stiffness]]))
+                add("K", [w], np.array([[described.seated_stiffness]]))
                 if described.damping > 0.0:
                     add("C", [w], np.array([[described.damping]]))
                 if described.cap_mass > 0.0:
@@ -441,7 +503,7 @@ def _assemble(structure: Structure, mesh: Mesh, numbering: Numbering) -> tuple[S
                 cap = int(numbering.cap[c, support])
                 bearing = described.bearing_stiffness
                 add("K", [w, cap], bearing * np.array([[1.0, -1.0], [-1.0, 1.0]]))
-                add("K", [cap], np.array([[described.stiffness]]))
+                add("K", [cap], np.array([[described.seated_stiffness]]))
                 add("M", [cap], np.array([[described.cap_mass]]))
                 if described.damping > 0.0:
                     add("C", [cap], np.array([[described.damping]]))
@@ -601,7 +663,13 @@ def build_structure(structure: Structure) -> StructureSystem:
     stiffness = k_all[free][:, free].tocsr()
     mass = m_all[free][:, free].tocsr()
     check_not_mechanism(structure, stiffness)
-    omega = float(lowest_circular_frequencies(stiffness, mass, 1)[0][0])
+    seats = _seats(structure, mesh, numbering, free_index)
+    # the damping is that of the structure with its play taken up, so that play changes the
+    # supports and nothing else
+    engaged = stiffness + scipy.sparse.coo_matrix(
+        (seats.stiffness, (seats.dof, seats.dof)), shape=stiffness.shape
+    )
+    omega = float(lowest_circular_frequencies(engaged.tocsr(), mass, 1)[0][0])
     damping = (c_all[free][:, free] + 2.0 * structure.damping_ratio * omega * mass).tocsr()
 
     chords = 2
@@ -684,13 +752,79 @@ def build_structure(structure: Structure) -> StructureSystem:
         ].tocsr(),
         element_numbers=element_numbers,
         circular_frequency=omega,
+        seats=seats,
     )
 
 
+def _seats(structure: Structure, mesh: Mesh, numbering: Numbering, free_index: IndexArray) -> Seats:
+    """The force elements of the supports with play (:class:`Seats`)."""
+    dof, stiffness, play, support, chord = [], [], [], [], []
+    for k, described in enumerate(structure.supports):
+        if not described.play > 0.0:
+            continue
+        node = int(mesh.support_nodes[k])
+        for c in range(2):
+            if described.has_cap:
+                number = int(numbering.cap[c, k])
+            else:
+                number = int(numbering.deflection[c, node])
+            dof.append(int(free_index[number]))
+            stiffness.append((1.0 - described.play_stiffness_ratio) * described.stiffness)
+            play.append(described.play)
+            support.append(k)
+            chord.append(c + 1)
+    if not dof:
+        return Seats.none()
+    return Seats(
+        np.array(dof, dtype=int),
+        np.array(stiffness, dtype=float),
+        np.array(play, dtype=float),
+        np.array(support, dtype=int),
+        np.array(chord, dtype=int),
+    )
+
+
+def check_linear(system: StructureSystem, what: str) -> None:
+    """Refuse a linear analysis of a structure whose supports have play."""
+    if system.seats.count:
+        raise InputError(
+            "play",
+            float(np.max(system.seats.play)),
+            f"0 for {what}: supports with play make the structure nonlinear "
+            "(railbridge.assembly.structure.static_sections takes them)",
+        )
+
+
 def static_displacement(system: StructureSystem, load: Array) -> Array:
-    """``u = K⁻¹ f`` over the free degrees of freedom."""
+    """``u = K⁻¹ f`` over the free degrees of freedom (a linear structure: no play)."""
+    check_linear(system, "a linear static solution")
+    return _solve(system, load)
+
+
+def _solve(system: StructureSystem, load: Array) -> Array:
+    """``K⁻¹ load`` with the seated stiffness (play not yet taken up)."""
     solution = scipy.sparse.linalg.spsolve(system.stiffness.tocsc(), load)
     return np.asarray(solution, dtype=np.float64)
+
+
+def _output(system: StructureSystem, section: float, quantity: str, chord: int | None) -> Array:
+    """The weights ``r`` of ``quantity`` at ``section`` over the free degrees of freedom."""
+    shares = (
+        np.array([[1.0, 0.0]])
+        if chord == 1
+        else (np.array([[0.0, 1.0]]) if chord == 2 else np.array([[1.0, 1.0]]))
+    )
+    index, weight = system.weights([section], shares, quantity)
+    output = np.zeros(system.size)
+    np.add.at(output, index[0], weight[0])
+    return output
+
+
+def _line(system: StructureSystem, adjoint: Array, positions: ArrayLike, rail: int) -> Array:
+    """``N(x)ᵀ adjoint`` at every position on ``rail``."""
+    x = np.asarray(positions, dtype=float)
+    load_index, load_weight = system.wheel_weights(x, np.full(x.shape, rail))
+    return np.asarray(np.sum(load_weight * adjoint[load_index], axis=1), dtype=float)
 
 
 def influence_line(
@@ -705,20 +839,87 @@ def influence_line(
 
     ``chord`` 1 or 2 takes that chord's quantity; ``None`` the sum of both. By Maxwell–Betti
     reciprocity the whole line takes one solve: with ``r`` the output's weights,
-    ``q(x) = N(x)ᵀ K⁻¹ r``.
+    ``q(x) = N(x)ᵀ K⁻¹ r``. A structure whose supports have play has no influence line (its
+    response is not proportional to the load): :func:`static_sections` gives its static
+    response to a train.
     """
-    shares = (
-        np.array([[1.0, 0.0]])
-        if chord == 1
-        else (np.array([[0.0, 1.0]]) if chord == 2 else np.array([[1.0, 1.0]]))
+    check_linear(system, "an influence line")
+    adjoint = _solve(system, _output(system, section, quantity, chord))
+    return _line(system, adjoint, positions, rail)
+
+
+def static_sections(
+    system: StructureSystem,
+    positions: ArrayLike,
+    rails: ArrayLike,
+    forces: ArrayLike,
+    sections: Sequence[tuple[float, str, int | None]],
+) -> Array:
+    """The static value of each of ``sections`` (``(position, quantity, chord)`` as
+    :func:`influence_line` takes them) under wheels of ``forces`` (N, downward) on ``rails``
+    standing at each row of ``positions`` (``(states, wheels)``, m): ``(states, sections)``.
+
+    Without play this is the sum of influence lines. With it, the supports' elements
+    (:class:`Seats`) solve ``y = y₀ - H φ(y)`` at each state, ``y`` their displacements,
+    ``y₀`` those of the seated structure under the wheels and ``H`` the seated flexibility
+    between them, by Newton's method on the dead-band law (exact once the set of supports
+    whose play is taken up stops changing); each output is then its seated value less
+    ``rᵀ K⁻¹ E φ``.
+    """
+    x = np.atleast_2d(np.asarray(positions, dtype=float))
+    rail = np.asarray(rails, dtype=int).reshape(-1)
+    force = np.asarray(forces, dtype=float).reshape(-1)
+    if x.shape[1] != rail.size or rail.size != force.size:
+        raise InputError(
+            "positions", x.shape, f"one column per wheel ({rail.size} rails, {force.size} forces)"
+        )
+    outputs = np.stack([_output(system, *section) for section in sections], axis=1)
+    seats = system.seats
+    unit = np.zeros((system.size, seats.count))
+    unit[seats.dof, np.arange(seats.count)] = 1.0
+    adjoints = scipy.sparse.linalg.spsolve(
+        system.stiffness.tocsc(), np.hstack([outputs, unit])
+    ).reshape(system.size, -1)
+    lines = np.zeros((x.shape[0], adjoints.shape[1]))
+    for r in np.unique(rail):
+        chosen = rail == r
+        points = x[:, chosen]
+        index, weight = system.wheel_weights(points.ravel(), np.full(points.size, r))
+        # every output's and element's line at once: (points, columns)
+        at = np.einsum("pk,pkj->pj", weight, adjoints[index])
+        lines += np.einsum("swj,w->sj", at.reshape(*points.shape, -1), force[chosen])
+    value = lines[:, : len(sections)]
+    if not seats.count:
+        return np.asarray(value, dtype=float)
+    columns = adjoints[:, len(sections) :]
+    phi = seat_forces(seats, columns[seats.dof], lines[:, len(sections) :])
+    return np.asarray(value - phi @ (outputs.T @ columns).T, dtype=float)
+
+
+#: Most Newton iterations of :func:`seat_forces` (each changes the set of supports whose
+#: play is taken up, or ends it).
+SEAT_ITERATIONS = 50
+
+
+def seat_forces(seats: Seats, flexibility: Array, free: Array) -> Array:
+    """The elements' forces ``φ`` (``(states, count)``) solving ``y = free - H φ(y)`` at
+    every state, ``H`` the ``flexibility`` between their degrees of freedom (symmetric
+    positive definite) and ``free`` their displacements without them."""
+    y0 = np.atleast_2d(np.asarray(free, dtype=float))
+    y = y0.copy()
+    eye = np.eye(seats.count)
+    for _ in range(SEAT_ITERATIONS):
+        piece = seats.piece(y)
+        phi = seats.force(y)
+        residual = y - y0 + phi @ flexibility.T
+        slope = seats.stiffness * (piece != 0)
+        jacobian = eye + flexibility[None, :, :] * slope[:, None, :]
+        y = y - np.linalg.solve(jacobian, residual[..., None])[..., 0]
+        if np.array_equal(seats.piece(y), piece):  # the law is linear on each piece
+            return seats.force(y)
+    raise SimulationError(
+        f"the supports' play did not settle in a static state (after {SEAT_ITERATIONS} iterations)"
     )
-    index, weight = system.weights([section], shares, quantity)
-    output = np.zeros(system.size)
-    np.add.at(output, index[0], weight[0])
-    adjoint = static_displacement(system, output)
-    x = np.asarray(positions, dtype=float)
-    load_index, load_weight = system.wheel_weights(x, np.full(x.shape, rail))
-    return np.asarray(np.sum(load_weight * adjoint[load_index], axis=1), dtype=float)
 
 
 def support_reactions(

@@ -30,7 +30,12 @@ import scipy.sparse.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from railbridge.assembly.coupled import CoupledSystem, Wheels
-from railbridge.assembly.structure import StructureSystem, build_structure, rail_shares
+from railbridge.assembly.structure import (
+    StructureSystem,
+    build_structure,
+    check_linear,
+    rail_shares,
+)
 from railbridge.assess.envelope import Envelope
 from railbridge.assess.loads import STANDARD_GRAVITY, AxleLoads
 from railbridge.errors import InputError
@@ -227,6 +232,7 @@ def _lines(
     positions = _grid(lo, hi, step, special, length)
     rails = np.array([1]) if on_chord else np.array([1, 2])
     shares = rail_shares(structure, rails)
+    check_linear(system, "influence lines")
     solve = scipy.sparse.linalg.splu(system.stiffness.tocsc()).solve
     blocks: list[tuple[Array, Array, Array, Array]] = []
     for first in range(0, positions.size, BLOCK):

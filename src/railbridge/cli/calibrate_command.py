@@ -73,6 +73,19 @@ def register(actions: Any) -> None:
         "--bounds", nargs="*", default=[], metavar="P=LO:HI", help="bounds, e.g. chord_ei=0.5:2"
     )
     calibrate.add_argument("--model", choices=("pile", "track"), default="pile")
+    calibrate.add_argument(
+        "--irregularity-class",
+        type=int,
+        default=6,
+        help="FRA class (1-6) of the track irregularity the 'irregularity' parameter scales "
+        "(default %(default)s)",
+    )
+    calibrate.add_argument(
+        "--irregularity-seed",
+        type=int,
+        default=1,
+        help="seed of that irregularity's one realisation (default %(default)s)",
+    )
     calibrate.add_argument("--time-step", default="1 ms", help="time step (default %(default)s)")
     calibrate.add_argument(
         "--max-evaluations", type=int, default=40, help="least-squares iterations at most"
@@ -245,8 +258,12 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         names, start, {n: bounds.get(n, (PARAMETERS[n].lower, PARAMETERS[n].upper)) for n in names}
     )
     out = None if arguments.out is None else output_directory("--out", arguments.out)
+    if arguments.irregularity_class not in range(1, 7):
+        raise InputError("--irregularity-class", arguments.irregularity_class, "an FRA class 1-6")
     model = TrestleModel(
-        ModelOptions(arguments.model, step),
+        ModelOptions(
+            arguments.model, step, arguments.irregularity_class, arguments.irregularity_seed
+        ),
         progress=lambda text: print(text, file=sys.stderr, flush=True),
     )
     if arguments.protocol is not None:

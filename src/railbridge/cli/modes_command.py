@@ -77,10 +77,15 @@ def handle(arguments: argparse.Namespace) -> int:
         raise InputError("--count", arguments.count, "a whole number of at least 1")
     import numpy as np
 
-    from railbridge.assembly.structure import build_structure, lowest_circular_frequencies
+    from railbridge.assembly.structure import (
+        build_structure,
+        check_linear,
+        lowest_circular_frequencies,
+    )
 
     structure = _structure(arguments.structure, arguments.elements)
     system = build_structure(structure)
+    check_linear(system, "modes")
     omega, shapes = lowest_circular_frequencies(system.stiffness, system.mass, arguments.count)
     frequencies = omega / (2 * np.pi)
     rows = [

@@ -21,6 +21,8 @@ track over the approaches is modelled, its track::
     stiffness = "1.1e8 N/m"       # under one chord
     cap_mass = "600 kg"
     bearing_stiffness = "5e8 N/m"
+    # play = "1.5 mm"             (spring, pile-bent: settlement on a fraction of the
+    # play_stiffness_ratio = 0.05  stiffness before the support bears on all of it)
 
     [track]
     rail_flexural_rigidity = "5.46e6 N*m^2"
@@ -74,7 +76,14 @@ CHORD_KEYS = {
     "joint_stiffness",
     "section_modulus",
 }
-SUPPORT_KEYS = {"kind", "stiffness", "cap_mass", "bearing_stiffness"}
+SUPPORT_KEYS = {
+    "kind",
+    "stiffness",
+    "cap_mass",
+    "bearing_stiffness",
+    "play",
+    "play_stiffness_ratio",
+}
 TRACK_KEYS = {
     "rail_flexural_rigidity",
     "rail_mass_per_length",
@@ -143,11 +152,24 @@ def _support(table: Any, where: str) -> Support:
             )
         return Support("rigid")
     stiffness = to_si(f"{where}.stiffness", _require(section, "stiffness", where), "stiffness")
+    play = to_si(f"{where}.play", section.get("play", "0 m"), "length")
+    ratio = section.get("play_stiffness_ratio", Support.play_stiffness_ratio)
+    if isinstance(ratio, bool) or not isinstance(ratio, int | float):
+        raise InputError(f"{where}.play_stiffness_ratio", ratio, "a number above 0 and below 1")
     if kind == "spring":
-        extra = sorted(set(section) - {"kind", "stiffness"})
+        extra = sorted(set(section) - {"kind", "stiffness", "play", "play_stiffness_ratio"})
         if extra:
-            raise InputError(f"{where}.{extra[0]}", section[extra[0]], "only kind and stiffness")
-        return Support("spring", stiffness=stiffness)
+            raise InputError(
+                f"{where}.{extra[0]}",
+                section[extra[0]],
+                "only kind, stiffness, play and play_stiffness_ratio",
+            )
+        try:
+            return Support(
+                "spring", stiffness=stiffness, play=play, play_stiffness_ratio=float(ratio)
+            )
+        except InputError as error:
+            raise error.within(where) from None
     cap = to_si(f"{where}.cap_mass", section.get("cap_mass", "0 kg"), "mass")
     bearing = (
         to_si(f"{where}.bearing_stiffness", section["bearing_stiffness"], "stiffness")
@@ -155,7 +177,14 @@ def _support(table: Any, where: str) -> Support:
         else float("inf")
     )
     try:
-        return Support("pile-bent", stiffness=stiffness, cap_mass=cap, bearing_stiffness=bearing)
+        return Support(
+            "pile-bent",
+            stiffness=stiffness,
+            cap_mass=cap,
+            bearing_stiffness=bearing,
+            play=play,
+            play_stiffness_ratio=float(ratio),
+        )
     except InputError as error:
         raise error.within(where) from None
 

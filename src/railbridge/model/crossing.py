@@ -10,7 +10,7 @@ from typing import Literal
 from railbridge.errors import InputError
 from railbridge.model._checks import finite, non_negative, positive
 from railbridge.model.integration import GeneralizedAlpha
-from railbridge.model.scenario import MAX_SPEED, MIN_SPEED, STANDARD_GRAVITY
+from railbridge.model.scenario import MAX_SPEED, MIN_SPEED, STANDARD_GRAVITY, VehicleState
 from railbridge.model.structure import Structure
 from railbridge.model.train import Train
 from railbridge.profiles.irregularity import Irregularity
@@ -139,6 +139,13 @@ class CrossingScenario:
     irregularity:
         What the wheels roll over: track profiles per rail and wheel flats
         (:mod:`railbridge.profiles`; smooth by default).
+    vehicle_states:
+        The vehicles' entry state: each one's body bounce, pitch and roll and their rates
+        about its equilibrium at the start (:class:`~railbridge.model.scenario.VehicleState`,
+        front vehicle first; vehicles beyond the tuple start as :attr:`initial` says), added
+        to the state :attr:`initial` gives. The thesis's program starts every car pitched
+        (``UO(20)`` ... ``UO(29)`` of its listing); a car that has bounced over the approach
+        enters moving.
     """
 
     structure: Structure
@@ -154,6 +161,7 @@ class CrossingScenario:
     initial: Literal["rest", "static"] = "rest"
     sections: tuple[Section, ...] = ()
     irregularity: Irregularity = field(default_factory=Irregularity)
+    vehicle_states: tuple[VehicleState, ...] = ()
 
     @property
     def rail_steps_at_ends(self) -> bool:
@@ -197,6 +205,15 @@ class CrossingScenario:
             )
         non_negative("contact_damping", self.contact_damping)
         check_sections(self.sections, self.structure)
+        if len(self.vehicle_states) > len(self.train.vehicles):
+            raise InputError(
+                "vehicle_states",
+                f"{len(self.vehicle_states)} states",
+                f"at most one per vehicle ({len(self.train.vehicles)})",
+            )
+        for index, state in enumerate(self.vehicle_states):
+            if not isinstance(state, VehicleState):
+                raise InputError(f"vehicle_states[{index}]", state, "a VehicleState")
         if self.initial not in ("rest", "static"):
             raise InputError("initial", self.initial, "'rest' or 'static'")
         if self.initial == "static":

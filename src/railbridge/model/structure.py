@@ -199,6 +199,25 @@ class Support:
     bearing_stiffness:
         ``"pile-bent"``: stiffness of the seat of the stringers on the cap (N/m); infinite
         for a rigid seat.
+    play:
+        ``"spring"``, ``"pile-bent"``: the settlement (m) the support makes on a fraction
+        ``play_stiffness_ratio`` of ``stiffness`` before it bears on all of it: loose
+        stringer seats, caps or piles that must be pressed down before they carry (Uppal
+        1990, Section 5.1.3: "play in the components and settlement of the support
+        points"). The spring's force over its settlement ``s`` is then ``r k s`` up to
+        ``s = play`` and ``r k play + k (s - play)`` beyond: bilinear and hardening under
+        load, as Kerr and Shenton's track modulus; lifted (``s < 0``) it bears on all of
+        ``k``, so that as the play vanishes the spring becomes the linear one. ``s`` is
+        counted, as every displacement in railbridge, from the structure under its own
+        weight: the play is what is left for the live load to take up once the dead load
+        has seated the support as far as it does. A
+        support with play makes the structure nonlinear: it is a force element of the
+        step (:mod:`railbridge.assembly.laws`), and linear analyses (influence lines)
+        refuse it. 0 (the default) is a linear spring.
+    play_stiffness_ratio:
+        ``r``, the fraction of ``stiffness`` that acts until the play is taken up: above 0
+        (the seat is never quite free, and a chord hinged over its bents keeps a support)
+        and below 1.
     """
 
     kind: SupportKind = "rigid"
@@ -206,6 +225,8 @@ class Support:
     damping: float = 0.0
     cap_mass: float = 0.0
     bearing_stiffness: float = math.inf
+    play: float = 0.0
+    play_stiffness_ratio: float = 0.05
 
     def __post_init__(self) -> None:
         if self.kind not in ("rigid", "spring", "pile-bent", "free"):
@@ -216,6 +237,13 @@ class Support:
             positive("stiffness", self.stiffness)
         elif self.stiffness != 0.0:
             raise InputError("stiffness", self.stiffness, f"0 for a '{self.kind}' support")
+        non_negative("play", self.play)
+        if self.play > 0.0 and self.kind not in ("spring", "pile-bent"):
+            raise InputError("play", self.play, f"0 for a '{self.kind}' support")
+        if not 0.0 < self.play_stiffness_ratio < 1.0:
+            raise InputError(
+                "play_stiffness_ratio", self.play_stiffness_ratio, "a fraction above 0 and below 1"
+            )
         if self.kind == "pile-bent":
             if not self.bearing_stiffness > 0.0:
                 raise InputError(
@@ -228,6 +256,12 @@ class Support:
                 raise InputError(
                     "bearing_stiffness", self.bearing_stiffness, "only for kind = 'pile-bent'"
                 )
+
+    @property
+    def seated_stiffness(self) -> float:
+        """The spring's stiffness (N/m) before its play is taken up: ``stiffness`` without
+        play, ``play_stiffness_ratio × stiffness`` with it."""
+        return self.play_stiffness_ratio * self.stiffness if self.play > 0.0 else self.stiffness
 
     @property
     def has_cap(self) -> bool:

@@ -262,7 +262,8 @@ class Crossing:
         A rigid support's reaction is the load applied on its fixed degree of freedom less
         ``K_f u + C_f u̇ + M_f ü`` (the fixed rows of the structure's matrices, inertia
         included); a spring's is ``k w + c ẇ``; a pile bent's the force in its piles,
-        ``k q + c q̇`` of its cap (or of the chord over it, with a rigid seat).
+        ``k q + c q̇`` of its cap (or of the chord over it, with a rigid seat), the bilinear
+        spring's force where it has play.
         """
         structure = self.system.structure
         described = structure.structure
@@ -300,7 +301,14 @@ class Crossing:
         else:
             number = int(numbering.deflection[chord - 1, node])
         dof = int(structure.free_index[number])
-        return np.asarray(spec.stiffness * u[:, dof] + spec.damping * v[:, dof], dtype=float)
+        force = spec.seated_stiffness * u[:, dof] + spec.damping * v[:, dof]
+        seats = structure.seats
+        here = np.flatnonzero((seats.support == support) & (seats.chord == chord))
+        for element in here:  # the part of the spring outside its play
+            force = force + seats.stiffness[element] * (
+                np.maximum(0.0, u[:, dof] - seats.play[element]) + np.minimum(0.0, u[:, dof])
+            )
+        return np.asarray(force, dtype=float)
 
     def separations(self, force: Array | None = None) -> list[Separation]:
         """Every interval in which a wheel was off the rail (:class:`Separation`): under the

@@ -26,7 +26,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from railbridge.assembly.structure import influence_line
+from railbridge.assembly.structure import influence_line, static_sections
 from railbridge.model.crossing import CONTACT_LAWS, Section
 from railbridge.results.crossing import DEFAULT_CUTOFF, FILTER, Crossing, Separation, lowpass
 
@@ -219,11 +219,22 @@ def quasi_static_deflection(
     """The quasi-static deflection (m) of ``chord`` at ``position`` at every time of
     ``crossing``: the same model's influence line under the static wheel loads,
     ``Σ P_i η(x_i(t))``, the crawl limit of its history. ``positions`` (wheel positions at
-    every time) and ``grid`` (where the line is tabulated) reuse what the caller has."""
+    every time) and ``grid`` (where the line is tabulated) reuse what the caller has. A
+    structure whose supports have play has no influence line: its static state under the
+    wheels at every time is solved instead
+    (:func:`railbridge.assembly.structure.static_sections`)."""
     system = crossing.system
     wheels = system.wheels
     if positions is None:
         positions = wheels.positions(crossing.time, crossing.speed)
+    if system.structure.seats.count:
+        return static_sections(
+            system.structure,
+            positions,
+            wheels.rail,
+            wheels.static_load,
+            [(position, "deflection", chord)],
+        )[:, 0]
     if grid is None:
         grid = _grid(crossing)
     quasi = np.zeros(crossing.time.size)

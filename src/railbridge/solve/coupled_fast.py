@@ -61,6 +61,7 @@ from railbridge.solve.coupled_nonlinear import (
     element_forces,
     irregularity_of,
     static_loads,
+    wedge_slice,
 )
 from railbridge.solve.excitation import tabulate
 
@@ -226,7 +227,9 @@ def integrate_fast(
     u, v = (np.zeros(n), np.zeros(n)) if initial is None else (initial[0].copy(), initial[1].copy())
     elements = memory = None
     if system.nonlinear:
-        elements, memory, internal, load = _elements(system, s, vehicle_inverse, start, u, v)
+        elements, memory, internal, load = _elements(
+            system, s, vehicle_inverse, structure_factor, start, u, v
+        )
         internal = internal + np.asarray(stiffness0 @ u + damping0 @ v, dtype=np.float64)
     else:
         load = wheel_load(system, start, 0)
@@ -271,6 +274,7 @@ def _elements(
     system: CoupledSystem,
     s: int,
     vehicle_inverse: Array,
+    structure_factor: BandedCholesky,
     start: Any,
     u: Array,
     v: Array,
@@ -281,22 +285,29 @@ def _elements(
     wheels = system.wheels
     coupled = np.flatnonzero(wheels.dof >= 0)
     wedges = system.wedges
+    seats = system.structure.seats
     m = system.element_count
+    on_vehicles = coupled.size + wedges.count
     width = max(1, wedges.dofs.shape[1])
     dofs = np.zeros((m, width), dtype=np.int64)
     lever = np.zeros((m, width))
     dofs[: coupled.size, 0] = wheels.dof[coupled]
     lever[: coupled.size, 0] = 1.0
-    dofs[coupled.size :, : wedges.dofs.shape[1]] = wedges.dofs
-    lever[coupled.size :, : wedges.lever.shape[1]] = wedges.lever
+    dofs[coupled.size : on_vehicles, : wedges.dofs.shape[1]] = wedges.dofs
+    lever[coupled.size : on_vehicles, : wedges.lever.shape[1]] = wedges.lever
+    dofs[on_vehicles:, 0] = seats.dof
+    lever[on_vehicles:, 0] = 1.0
     local = np.zeros((system.size - s, m))
-    for k in range(m):
+    for k in range(on_vehicles):
         used = lever[k] != 0.0  # rows are padded with lever 0
         np.add.at(local[:, k], dofs[k][used] - s, lever[k][used])
     columns = vehicle_inverse @ local
+    unit = np.zeros((s, seats.count))
+    unit[seats.dof, np.arange(seats.count)] = 1.0
+    seat_columns = structure_factor.solve(unit) if seats.count else unit
     g = directions(system, start.index[0], start.weight[0])
     r, rate = irregularity_of(system, start, 0)
-    slip = np.ascontiguousarray((g.T @ u)[coupled.size :], dtype=np.float64)
+    slip = np.ascontiguousarray((g.T @ u)[wedge_slice(system)], dtype=np.float64)
     state = element_forces(system, g.T @ u - r, g.T @ v - rate, 0.0, slip)
     elements = Elements(
         laws=system.element_laws(),
@@ -305,6 +316,8 @@ def _elements(
         vehicle_block=np.ascontiguousarray(local.T @ columns),
         vehicle_columns=np.ascontiguousarray(columns),
         control=np.array([TOLERANCE, float(MAX_ITERATIONS)]),
+        seat_columns=np.ascontiguousarray(seat_columns, dtype=np.float64),
+        seat_block=np.ascontiguousarray(seat_columns[seats.dof], dtype=np.float64),
     )
     memory = Memory(np.ascontiguousarray(state.force), slip)
     internal = np.asarray(g @ state.force, dtype=np.float64)

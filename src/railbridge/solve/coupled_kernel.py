@@ -432,12 +432,15 @@ BACKTRACK = 1.0 / 64.0
 
 class Elements(NamedTuple):
     """The force elements of a nonlinear system (:mod:`railbridge.solve.coupled_nonlinear`):
-    the coupled wheels, then the wedges.
+    the coupled wheels, then the wedges, then the supports' play (the last ``seats``).
 
-    ``dofs``/``lever`` give each element's vehicle part ``g_vᵀ z = Σ lever z[dofs]`` (a wheel:
-    its own degree of freedom with lever 1; the structure part ``-N_iᵀ u`` of a wheel comes
-    from the step's tables); ``vehicle_block = G_vᵀ A_v⁻¹ G_v`` and ``vehicle_columns =
-    A_v⁻¹ G_v``; ``control = (tolerance, most iterations)``."""
+    ``dofs``/``lever`` give each element's fixed part ``Σ lever z[dofs]`` (a wheel: its own
+    degree of freedom with lever 1, the structure part ``-N_iᵀ u`` coming from the step's
+    tables; a wedge: its lever between body and side frame; a support's play: its degree of
+    freedom in the structure, lever 1); ``vehicle_block = G_vᵀ A_v⁻¹ G_v`` and
+    ``vehicle_columns = A_v⁻¹ G_v`` over the vehicles' parts; ``seat_columns = A_s⁻¹ E``
+    (``(structure dofs, seats)``, ``E`` the supports' unit columns) and ``seat_block =
+    Eᵀ A_s⁻¹ E``; ``control = (tolerance, most iterations)``."""
 
     laws: ElementLaws
     dofs: IndexArray
@@ -445,6 +448,8 @@ class Elements(NamedTuple):
     vehicle_block: Array
     vehicle_columns: Array
     control: Array
+    seat_columns: Array
+    seat_block: Array
 
 
 class Memory(NamedTuple):
@@ -505,7 +510,9 @@ def advance_nonlinear(
     s = c.band.rows.shape[0]
     wheels = c.coupled.size
     m = e.dofs.shape[0]
-    wedges = m - wheels
+    wedges = e.laws.control_force.size
+    seats = e.seat_block.shape[0]
+    first_seat = m - seats
     previous_load = np.empty(n)
     new_load = np.empty(n)
     work = np.empty(n)
@@ -550,6 +557,7 @@ def advance_nonlinear(
             for j in range(m):
                 h[i, j] = e.vehicle_block[i, j]
         _structure_coupling(c, idx, w, row, coupling, h)
+        _seat_coupling(c, e, idx, w, first_seat, h)
         # predictor: the elements' forces of the step before
         for i in range(m):
             total = 0.0
@@ -640,7 +648,32 @@ def advance_nonlinear(
         _spread_solve(c, idx, w, lam, spread, solved)
         for k in range(s):
             x[k] += solved[k]
+        for q in range(seats):  # -A_s⁻¹ E λ on the structure for the supports' play
+            value = lam[first_seat + q]
+            if value != 0.0:
+                for k in range(s):
+                    x[k] -= e.seat_columns[k, q] * value
         x[s:] -= e.vehicle_columns @ lam
         if not _finish_step(c, x, state, new_load, previous_load, product, histories, first + row):
             return first + row, iterations
     return 0, iterations
+
+
+@njit(cache=True)
+def _seat_coupling(
+    c: Constants, e: Elements, idx: IndexArray, w: Array, first_seat: int, out: Array
+) -> None:  # pragma: no cover - compiled
+    """``out += Gᵀ A₀⁻¹ G`` between the supports' play and every element: ``Eᵀ A_s⁻¹ E``
+    among them, and ``-N_iᵀ A_s⁻¹ E`` with each coupled wheel (the wedges act on the
+    vehicles alone)."""
+    seats = e.seat_block.shape[0]
+    for a in range(seats):
+        for b in range(seats):
+            out[first_seat + a, first_seat + b] += e.seat_block[a, b]
+        for i in range(c.coupled.size):
+            wheel = c.coupled[i]
+            total = 0.0
+            for p in range(idx.shape[1]):
+                total += w[wheel, p] * e.seat_columns[idx[wheel, p], a]
+            out[i, first_seat + a] -= total
+            out[first_seat + a, i] -= total

@@ -1,9 +1,10 @@
 """The reference time loop of a coupled system with nonlinear force elements.
 
-A wheel whose contact can separate (a unilateral spring, Hertz's law) and the friction wedges
-of three-piece trucks make each step a nonlinear equation. Their forces act along directions
-``g_e`` (a wheel: ``e_w - N_i``, so that ``g_eᵀ z - r_i`` is its compression; a wedge: the
-lever of its stroke between body and side frame); collected as the columns of ``G``, the
+A wheel whose contact can separate (a unilateral spring, Hertz's law), the friction wedges
+of three-piece trucks and the play of a support make each step a nonlinear equation. Their
+forces act along directions ``g_e`` (a wheel: ``e_w - N_i``, so that ``g_eᵀ z - r_i`` is its
+compression; a wedge: the lever of its stroke between body and side frame; a support's play:
+its spring's degree of freedom); collected as the columns of ``G``, the
 generalized-α step (:mod:`railbridge.model.integration`) for ``z_{n+1}`` reads
 
     A₀ z + (1-α_f) G φ(Gᵀ z - r, Gᵀ ż(z) - ṙ) = b,    ż(z) = γ/(βΔt) z - h,
@@ -92,7 +93,8 @@ def linear_part(system: CoupledSystem) -> Linear:
 
 def directions(system: CoupledSystem, index: NDArray[np.int_], weight: Array) -> Sparse:
     """``G`` (``n × m``) at one step: the coupled wheels' ``e_w - N_i``, then the wedges'
-    levers (module docstring)."""
+    levers, then the supports' play (a unit column on each one's degree of freedom;
+    :class:`~railbridge.assembly.structure.Seats`) (module docstring)."""
     wheels = system.wheels
     on = np.flatnonzero(wheels.dof >= 0)
     width = index.shape[1]
@@ -104,6 +106,11 @@ def directions(system: CoupledSystem, index: NDArray[np.int_], weight: Array) ->
         rows.append(wedges.dofs.ravel())
         cols.append(on.size + np.repeat(np.arange(wedges.count), wedges.dofs.shape[1]))
         values.append(wedges.lever.ravel())
+    seats = system.structure.seats
+    if seats.count:
+        rows.append(seats.dof)
+        cols.append(on.size + wedges.count + np.arange(seats.count))
+        values.append(np.ones(seats.count))
     return scipy.sparse.coo_matrix(
         (np.concatenate(values), (np.concatenate(rows), np.concatenate(cols))),
         shape=(system.size, system.element_count),
@@ -146,6 +153,8 @@ def element_forces(
     """Every element's ``φ`` and tangent at compressions ``stroke`` and rates ``rate``
     (:func:`railbridge.assembly.laws.evaluate`)."""
     m = system.element_count
+    if np.size(stroke) != m or np.size(rate) != m:
+        raise ValueError(f"{np.size(stroke)} strokes and {np.size(rate)} rates for {m} elements")
     force = np.zeros(m)
     tangent = np.zeros(m)
     after = np.zeros(system.wedges.count)
@@ -166,7 +175,8 @@ def static_state(
     system: CoupledSystem, table: Excitation, row: int, start: Array | None = None
 ) -> Array:
     """The static solution ``K₀ z + G φ(Gᵀ z - r) = Σ P N`` at one tabulated step (the
-    wedges carry no friction in a static state).
+    wedges carry no friction in a static state; the supports' play is taken up as far as
+    the load presses it).
 
     Newton's method from ``start``, or from the solution with every contact linearised at
     its static load (:func:`railbridge.solve.coupled_loop.static_start`'s), with a backtracking
@@ -178,8 +188,10 @@ def static_state(
     g = directions(system, table.index[row], table.weight[row])
     r, _ = irregularity_of(system, table, row)
     wheels = int(np.count_nonzero(system.wheels.dof >= 0))
-    g = g[:, :wheels]
-    r = r[:wheels]
+    seats = system.structure.seats.count
+    kept = np.r_[np.arange(wheels), system.element_count - seats + np.arange(seats)]
+    g = g[:, kept]
+    r = r[kept]
     load = static_loads(system, table, row)
     if start is None:
         stiffness, _, _ = step_matrices(system, table, row)
@@ -189,10 +201,12 @@ def static_state(
     z = np.asarray(start, dtype=np.float64).copy()
     none = np.zeros(0)
     friction_free = system_without_wedges(system)
-    floor = REGULAR * system.wheels.contact_stiffness[system.wheels.dof >= 0]
+    floor = np.r_[
+        REGULAR * system.wheels.contact_stiffness[system.wheels.dof >= 0], np.zeros(seats)
+    ]
 
     def residual_of(z: Array) -> tuple[Array, ElementState]:
-        state = element_forces(friction_free, g.T @ z - r, np.zeros(wheels), 0.0, none)
+        state = element_forces(friction_free, g.T @ z - r, np.zeros(kept.size), 0.0, none)
         return linear.stiffness @ z + g @ state.force - load, state
 
     residual, state = residual_of(z)
@@ -216,6 +230,12 @@ def static_state(
         "the rail (check the irregularity under the train at the start and the vehicles' "
         "static wheel loads)"
     )
+
+
+def wedge_slice(system: CoupledSystem) -> slice:
+    """Where the wedges are among the elements (after the coupled wheels)."""
+    wheels = int(np.count_nonzero(system.wheels.dof >= 0))
+    return slice(wheels, wheels + system.wedges.count)
 
 
 def system_without_wedges(system: CoupledSystem) -> CoupledSystem:
@@ -260,7 +280,7 @@ def integrate_nonlinear(
     u, v = (np.zeros(n), np.zeros(n)) if initial is None else (initial[0].copy(), initial[1].copy())
     g = directions(system, table.index[0], table.weight[0])
     r, rate = irregularity_of(system, table, 0)
-    slip = np.asarray((g.T @ u)[system.element_count - system.wedges.count :], dtype=float)
+    slip = np.asarray((g.T @ u)[wedge_slice(system)], dtype=float)
     state = element_forces(system, g.T @ u - r, g.T @ v - rate, 0.0, slip)
     load = static_loads(system, table, 0)
     internal = linear.stiffness @ u + linear.damping @ v + g @ state.force

@@ -5,19 +5,27 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+import numpy as np
+from numpy.typing import NDArray
+
 from railbridge._threads import one_blas_thread
 from railbridge.assembly.coupled import CoupledSystem, couple
 from railbridge.assembly.structure import build_structure
 from railbridge.assembly.vehicles import vehicle_blocks
 from railbridge.errors import InputError
 from railbridge.model.crossing import CrossingScenario
+from railbridge.model.scenario import VehicleState
+from railbridge.model.vehicle import VEHICLE_DOFS
 from railbridge.results.crossing import Crossing
 from railbridge.solve.coupled_fast import integrate_fast
 from railbridge.solve.coupled_loop import Progress, integrate, static_start
 from railbridge.solve.coupled_nonlinear import integrate_nonlinear, static_start_nonlinear
 
+Array = NDArray[np.float64]
+
 #: The solvers of a crossing, by name and by whether the system is nonlinear (a contact that
-#: can separate, friction wedges): each pair consumes the same coupled system.
+#: can separate, friction wedges, a support's play): each pair consumes the same coupled
+#: system.
 SOLVERS = {
     ("fast", False): integrate_fast,
     ("reference", False): integrate,
@@ -83,6 +91,35 @@ def simulate_crossing(
         return _simulate_crossing(scenario, progress, solver)
 
 
+def entry_state(
+    system: CoupledSystem,
+    states: tuple[VehicleState, ...],
+    initial: tuple[Array, Array] | None = None,
+) -> tuple[Array, Array]:
+    """``initial`` (the state at rest when None) with each vehicle's body displaced and
+    moving as ``states`` says (front vehicle first): its ``bounce``, ``pitch`` and ``roll``
+    degrees of freedom (a car on trucks: its body's)."""
+    n = system.size
+    u, v = (np.zeros(n), np.zeros(n)) if initial is None else (initial[0].copy(), initial[1].copy())
+    for index, state in enumerate(states):
+        block = system.dofs.block(f"vehicle{index + 1}")
+        for name, value, rate in zip(VEHICLE_DOFS, state.displacement, state.velocity, strict=True):
+            if value == 0.0 and rate == 0.0:
+                continue
+            labels = (f"{block.name}/{name}", f"{block.name}/body/{name}")
+            found = [label for label in labels if label in block.labels]
+            if not found:
+                raise InputError(
+                    f"vehicle_states[{index}].{name}",
+                    value,
+                    f"0: vehicle {index + 1} has no {name} degree of freedom",
+                )
+            dof = block.offset + block.labels.index(found[0])
+            u[dof] += value
+            v[dof] += rate
+    return u, v
+
+
 def _simulate_crossing(
     scenario: CrossingScenario, progress: Progress | None, solver: str
 ) -> Crossing:
@@ -90,6 +127,8 @@ def _simulate_crossing(
     initial = None
     if scenario.initial == "static":
         initial = STATIC_STARTS[system.nonlinear](system, scenario.speed, scenario.time_step)
+    if scenario.vehicle_states:
+        initial = entry_state(system, scenario.vehicle_states, initial)
     histories = SOLVERS[solver, system.nonlinear](
         system,
         scenario.speed,

@@ -49,16 +49,19 @@ import scipy.optimize
 import scipy.stats
 from numpy.typing import NDArray
 
-from railbridge.assembly.structure import build_structure, influence_line
+from railbridge.assembly.structure import build_structure, influence_line, static_sections
 from railbridge.assembly.wheels import wheel_table
 from railbridge.errors import InputError
 from railbridge.field.reduce import ReducedRecord, read_reduction
 from railbridge.model import THESIS_GRAVITY
 from railbridge.model.crossing import CrossingScenario
+from railbridge.model.scenario import VehicleState
 from railbridge.model.structure import CONTINUOUS, HINGE, Joint, Structure
 from railbridge.model.train import Train
 from railbridge.model.vehicle import Vehicle
 from railbridge.presets import load_train
+from railbridge.profiles.irregularity import Irregularity, RandomTrack
+from railbridge.profiles.track import TrackProfile
 from railbridge.results.crossing import Crossing
 from railbridge.results.factors import (
     midspan_load_factors,
@@ -67,6 +70,7 @@ from railbridge.results.factors import (
     quasi_static_deflection,
 )
 from railbridge.solve.crossing import simulate_crossing
+from railbridge.solve.legacy import LISTING_INITIAL_PITCH
 from railbridge.studies.calibrate_parameters import (
     CRAWL_QUANTITIES,
     PARAMETERS,
@@ -142,8 +146,9 @@ def apply(
     """``structure`` and ``train`` with the parameters ``values`` (missing: preset values)."""
     full = defaults() | dict(values)
     bent = full["bent_stiffness"]
+    play = full["bent_play"] * 1e-3
     supports = tuple(
-        replace(s, stiffness=s.stiffness * bent) if s.kind == "pile-bent" else s
+        replace(s, stiffness=s.stiffness * bent, play=play) if s.kind == "pile-bent" else s
         for s in structure.supports
     )
     mean_span = structure.length / len(structure.spans)
@@ -381,10 +386,78 @@ def parse_speeds(
 
 @dataclass(frozen=True)
 class ModelOptions:
-    """How the model is run: the variant (:data:`MODELS`) and the time step (s)."""
+    """How the model is run: the variant (:data:`MODELS`), the time step (s), and the
+    realisation of the track irregularity that the ``irregularity`` parameter scales (an FRA
+    track class and a seed: :func:`irregularity_of`)."""
 
     model: ModelKind = "pile"
     time_step: float = 1e-3
+    irregularity_class: int = 6
+    irregularity_seed: int = 1
+
+    def __post_init__(self) -> None:
+        if self.irregularity_class not in range(1, 7):
+            raise InputError("irregularity_class", self.irregularity_class, "an FRA class 1-6")
+        if isinstance(self.irregularity_seed, bool) or not isinstance(self.irregularity_seed, int):
+            raise InputError("irregularity_seed", self.irregularity_seed, "a whole number")
+
+
+#: The wavelengths (m) of the irregularity the ``irregularity`` parameter scales: from the
+#: short end of the band the FRA fits are used over
+#: (:data:`railbridge.profiles.spectra.DEFAULT_BAND`) to 30 m, a third of the 90-100 m the
+#: train covers (longer waves are a slope under the whole train, not a bump under a span).
+IRREGULARITY_BAND = (1.5, 30.0)
+
+
+#: Over this length (m) from the structure's start the irregularity is tapered in.
+IRREGULARITY_TAPER = 3.0
+
+
+def irregularity_of(
+    structure: Structure, train: Train, options: ModelOptions, scale: float
+) -> Irregularity:
+    """The track irregularity of ``scale`` times one realisation of the FRA class and seed of
+    ``options``, the same realisation at every speed and in every fit (common random
+    numbers: the fit compares amplitudes, not samples). 0: smooth.
+
+    The train starts on the approach, at rest in equilibrium on a smooth rail (the model's
+    ``"rest"`` start), so the rail there is smooth; the irregularity is tapered in by a half
+    cosine over the first :data:`IRREGULARITY_TAPER` m of the structure (from ``x = 0``,
+    where the front axle starts) and runs past its far end as far as the front axle does
+    (the train's length, plus 5 m), so that no wheel meets a step."""
+    if scale == 0.0:
+        return Irregularity()
+    recipe = RandomTrack(
+        "fra",
+        options.irregularity_seed,
+        0.0,
+        structure.length + train.length + 5.0,
+        IRREGULARITY_BAND,
+        options.irregularity_class,
+    )
+    drawn = recipe.profile()
+    x = drawn.positions
+    taper = np.where(
+        x < IRREGULARITY_TAPER, 0.5 * (1.0 - np.cos(np.pi * x / IRREGULARITY_TAPER)), 1.0
+    )
+    profile = TrackProfile(
+        x,
+        scale * taper * drawn.rail1,
+        scale * taper * drawn.rail2,
+        f"{scale:g} x {drawn.description}, tapered in over {IRREGULARITY_TAPER:g} m",
+    )
+    return Irregularity(track=profile)
+
+
+def entry_states(values: Mapping[str, float]) -> tuple[VehicleState, ...]:
+    """The cars' entry state of the ``entry_pitch`` parameter: that times the initial pitch
+    the thesis's program gives test train 2's four cars (``UO(20)`` ... ``UO(29)``,
+    :data:`railbridge.solve.legacy.LISTING_INITIAL_PITCH`, in railbridge's front-down sign);
+    none at 0."""
+    scale = (defaults() | dict(values))["entry_pitch"]
+    if scale == 0.0:
+        return ()
+    return tuple(VehicleState(pitch=-scale * pitch) for pitch in LISTING_INITIAL_PITCH)
 
 
 @dataclass
@@ -417,6 +490,10 @@ class TrestleModel:
                 time_step=self.options.time_step,
                 gravity=THESIS_GRAVITY,
                 initial="static" if structure.track is not None else "rest",
+                irregularity=irregularity_of(
+                    structure, train, self.options, (defaults() | dict(values))["irregularity"]
+                ),
+                vehicle_states=entry_states(values),
             )
             crossing = simulate_crossing(scenario)
             index = BRIDGES[bridge].span
@@ -496,6 +573,20 @@ def _largest_static(
     wheels = wheel_table(train)
     loads = np.asarray(wheels.static_loads(THESIS_GRAVITY))
     fronts = np.linspace(-1.0, structure.length + train.length + 1.0, positions_count)
+    if system.seats.count:  # play: the static state at every position, not influence lines
+        positions = fronts[:, None] - wheels.distance[None, :]
+        # as the influence lines below: only the wheels on the structure load it (with a
+        # track, those on the approaches are left out here too)
+        off = (positions < 0.0) | (positions > structure.length)
+        values = static_sections(
+            system,
+            np.where(off, OFF_TRACK, positions),
+            wheels.rail,
+            loads,
+            [(section, "deflection", chord) for chord in (1, 2) for section, _ in sections],
+        ).reshape(fronts.size, 2, len(sections))
+        weights = np.array([weight for _, weight in sections])
+        return float(np.max(values[:, 0] @ weights)), float(np.max(values[:, 1] @ weights))
     result = []
     for chord in (1, 2):
         total = np.zeros(fronts.size)
@@ -510,6 +601,10 @@ def _largest_static(
                 total += weight * np.sum(line * loads[chosen][None, :], axis=1)
         result.append(float(np.max(total)))
     return result[0], result[1]
+
+
+#: A chainage (m) beyond every track: a wheel put there loads nothing.
+OFF_TRACK = -1.0e9
 
 
 def crawl_peak(structure: Structure, train: Train, span: int) -> tuple[float, float]:
@@ -591,11 +686,17 @@ class Fit:
 def check_start(
     names: Sequence[str], start: Mapping[str, float], bounds: Mapping[str, tuple[float, float]]
 ) -> None:
-    """Refuse bounds that are not ordered or that exclude the start, naming ``--bounds``."""
+    """Refuse bounds that are not ordered, that leave what the model admits (a negative play,
+    a scale of 0) or that exclude the start, naming ``--bounds``."""
     for name in names:
         low, high = bounds[name]
         if not (math.isfinite(low) and math.isfinite(high) and low < high):
             raise InputError(f"--bounds {name}", f"{low:g}:{high:g}", "finite, lower < upper")
+        parameter = PARAMETERS.get(name)  # fit() also serves functions of other parameters
+        if parameter is not None and not (parameter.admits(low) and parameter.admits(high)):
+            raise InputError(
+                f"--bounds {name}", f"{low:g}:{high:g}", f"bounds {parameter.admitted}"
+            )
         if not low <= start[name] <= high:
             raise InputError(
                 f"--bounds {name}",
@@ -948,7 +1049,8 @@ PROTOCOL_QUANTITIES = QUANTITIES
 #: In protocol (b), the parameters that S2's own crawl-speed measurements (its rigid-body
 #: movement and its largest displacement, what was measured on S2 besides its geometry and
 #: damping) set again after the fit on S3: the bents and the chords' stiffness. The others
-#: (damping as a scale on S2's measured ratio, the joints' fixity) are carried over from S3.
+#: (damping as a scale on S2's measured ratio, the joints' fixity, the bents' play) are
+#: carried over from S3.
 TRANSFER_REFIT = {"bent_stiffness": "rbm", "chord_ei": "peak"}
 """Each with the crawl row that measures it: it is refitted only when that row is fitted."""
 
