@@ -383,3 +383,30 @@ def test_no_prediction_error_where_the_fit_cannot_give_one() -> None:
     assert np.isnan(
         prediction_error(lambda v: v["a"], pinned, pinned.parameters, {"a": (0, 5), "b": (0, 0.1)})
     )
+
+
+@pytest.mark.parametrize("kind", ["pile", "track"])
+def test_crawl_rows_are_continuous_as_the_play_vanishes(kind: str) -> None:
+    """With play the crawl rows come from static states, without it from influence lines:
+    the two must meet as the play goes to 0 (the dead band closes onto the linear spring), or
+    a fit starting at no play would differentiate a jump. 1e-6 mm of play moves a
+    settlement of millimetres by about 1e-6 mm; 1e-6 relative allows it."""
+    from railbridge.presets import load_train
+    from railbridge.studies.calibrate import (
+        BRIDGES,
+        MODELS,
+        TRAIN,
+        crawl_peak,
+        rigid_body_movement,
+    )
+    from railbridge.studies.trestle_effects import variants
+
+    structure = variants(BRIDGES["s2"].preset)[MODELS[kind]]  # type: ignore[index]
+    train = load_train(TRAIN)
+    linear = apply(structure, train, {"fixity": 0.2})[0]
+    played = apply(structure, train, {"fixity": 0.2, "bent_play": 1e-6})[0]
+    span = BRIDGES["s2"].span
+    for quantity in (crawl_peak, rigid_body_movement):
+        np.testing.assert_allclose(
+            quantity(played, train, span), quantity(linear, train, span), rtol=1e-6
+        )

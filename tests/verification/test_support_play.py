@@ -292,3 +292,30 @@ def test_fast_equals_reference_with_play_under_a_cap() -> None:
         (fast.support_reaction(1, 1), reference.support_reaction(1, 1)),
     ):
         assert relative_difference(a, b) <= 1e-6
+
+
+def test_fast_equals_reference_from_a_static_start_with_play() -> None:
+    """The four-span example trestle with its approach track and 1 mm of play at its bents,
+    the train starting on the approach in static equilibrium (``initial = "static"``: the
+    supports' play enters the static state's Newton iteration, ``static_state``), test
+    train 2 at 30 mph. Same bound as above."""
+    base = crossing_from_document(tomllib.loads(EXAMPLE.read_text(encoding="utf-8")))
+    structure = base.structure
+    supports = tuple(
+        replace(s, play=1e-3) if s.kind == "pile-bent" else s for s in structure.supports
+    )
+    scenario = replace(
+        base,
+        structure=replace(structure, supports=supports),
+        speed=30 * MPH,
+        sections=(),
+        time_step=2e-3,
+    )
+    assert scenario.initial == "static"
+    fast = simulate_crossing(scenario)
+    reference = simulate_crossing(scenario, solver="reference")
+    assert fast.system.structure.seats.count > 0
+    assert (
+        relative_difference(fast.histories.displacement, reference.histories.displacement) <= 1e-6
+    )
+    assert relative_difference(fast.contact_force(), reference.contact_force()) <= 1e-6
