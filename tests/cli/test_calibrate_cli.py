@@ -33,6 +33,8 @@ BAD = [
         ["--bridge", "s2", "--fit", "irregularity", "--irregularity-class", "7"],
         "--irregularity-class",
     ),
+    (["--bridge", "s2", "--irregularity-class", "six"], "--irregularity-class"),
+    (["--bridge", "s2", "--irregularity-seed", "1.5"], "--irregularity-seed"),
     (["--bridge", "s2", "--fit", "bent_play", "--bounds", "bent_play=-1:2"], "from 0"),
     (["--bridge", "s2", "--fit", "damping", "--bounds", "damping=0:2"], "above 0"),
     (["--bridge", "s2", "--fit", "fixity", "--bounds", "fixity=0:2"], "from 0 to 1"),

@@ -37,22 +37,28 @@ def model() -> TrestleModel:
     return TrestleModel(ModelOptions("pile", 2e-3))
 
 
-@pytest.mark.parametrize("truths", TRUTHS, ids=lambda t: "-".join(t))
-def test_known_parameters_are_recovered_within_their_uncertainty(
-    model: TrestleModel, truths: dict[str, float]
-) -> None:
+def assert_recovered(model: TrestleModel, truths: dict[str, float], rows: list[Row]) -> None:
+    """Fit ``truths``' parameters from the preset to ``rows`` made with ``truths`` plus the
+    seeded noise; each must come back within 3 of its standard errors, and those be under
+    30 % of the value (module docstring)."""
     rng = np.random.default_rng(2026)
     data = [
         Measured(row, model.value(row, truths) * (1.0 + 0.005 * rng.standard_normal()), np.nan)
-        for row in ROWS
+        for row in rows
     ]
-    result = calibrate(model, tuple(truths), data, [], max_evaluations=20)
-    fitted = result.fitted
+    fitted = calibrate(model, tuple(truths), data, [], max_evaluations=20).fitted
     for name, truth in truths.items():
         index = fitted.names.index(name)
         error = fitted.standard_errors[index]
         assert np.isfinite(error) and error < 0.3 * truth, fitted.as_dict()
         assert abs(fitted.values[index] - truth) < 3.0 * error, fitted.as_dict()
+
+
+@pytest.mark.parametrize("truths", TRUTHS, ids=lambda t: "-".join(t))
+def test_known_parameters_are_recovered_within_their_uncertainty(
+    model: TrestleModel, truths: dict[str, float]
+) -> None:
+    assert_recovered(model, truths, ROWS)
 
 
 def test_bent_play_and_stiffness_are_recovered(model: TrestleModel) -> None:
@@ -60,17 +66,5 @@ def test_bent_play_and_stiffness_are_recovered(model: TrestleModel) -> None:
     above and the crawl rigid-body movement per rail, which the two share (the settlement
     is about ``(1 - r) play + R/k``; the DDFs and DLFs tell them apart). Same noise and
     criteria."""
-    truths = {"bent_stiffness": 1.5, "bent_play": 1.0}
-    rows = ROWS + [Row("s3", "rbm", side, 1) for side in ("left", "right")]
-    rng = np.random.default_rng(2026)
-    data = [
-        Measured(row, model.value(row, truths) * (1.0 + 0.005 * rng.standard_normal()), np.nan)
-        for row in rows
-    ]
-    result = calibrate(model, tuple(truths), data, [], max_evaluations=20)
-    fitted = result.fitted
-    for name, truth in truths.items():
-        index = fitted.names.index(name)
-        error = fitted.standard_errors[index]
-        assert np.isfinite(error) and error < 0.3 * truth, fitted.as_dict()
-        assert abs(fitted.values[index] - truth) < 3.0 * error, fitted.as_dict()
+    rbm = [Row("s3", "rbm", side, 1) for side in ("left", "right")]
+    assert_recovered(model, {"bent_stiffness": 1.5, "bent_play": 1.0}, ROWS + rbm)

@@ -198,13 +198,22 @@ def test_fast_equals_reference_over_bents_with_play() -> None:
     ):
         assert relative_difference(a, b) <= 1e-6
     # the play is taken up and let go: the bent's spring is on both pieces of its law
-    settlement = fast.histories.displacement[:, structure_dof(fast)]
+    settlement = fast.histories.displacement[:, fast.system.structure.seats.dof[0]]
     deepest = int(np.argmax(settlement))
     assert settlement[deepest] > 1.0e-3 and settlement[deepest:].min() < 1.0e-3
 
 
-def structure_dof(crossing):  # type: ignore[no-untyped-def]
-    return int(crossing.system.structure.seats.dof[0])
+def example_with_play(play: float) -> CrossingScenario:
+    """The four-span example trestle (its approach track, its train starting on it in static
+    equilibrium) with ``play`` (m) at every pile bent and no named sections."""
+    base = crossing_from_document(tomllib.loads(EXAMPLE.read_text(encoding="utf-8")))
+    structure = base.structure
+    supports = tuple(
+        replace(s, play=play) if s.kind == "pile-bent" else s for s in structure.supports
+    )
+    return replace(
+        base, structure=replace(structure, supports=supports), sections=(), time_step=2e-3
+    )
 
 
 def test_fast_equals_reference_with_wedges_and_play() -> None:
@@ -213,18 +222,8 @@ def test_fast_equals_reference_with_wedges_and_play() -> None:
     elements of one step, in that order. Measured 4e-10 (displacements) and 1e-8 (contact
     forces, which the flights of a Hertz contact amplify) of the peak; the bound is that of
     the test above."""
-    base = crossing_from_document(tomllib.loads(EXAMPLE.read_text(encoding="utf-8")))
-    structure = base.structure
-    supports = tuple(
-        replace(s, play=2e-3) if s.kind == "pile-bent" else s for s in structure.supports
-    )
     scenario = replace(
-        base,
-        structure=replace(structure, supports=supports),
-        train=consist_train("freight-286k-loaded"),
-        contact="hertz",
-        sections=(),
-        time_step=2e-3,
+        example_with_play(2e-3), train=consist_train("freight-286k-loaded"), contact="hertz"
     )
     fast = simulate_crossing(scenario)
     reference = simulate_crossing(scenario, solver="reference")
@@ -299,18 +298,7 @@ def test_fast_equals_reference_from_a_static_start_with_play() -> None:
     the train starting on the approach in static equilibrium (``initial = "static"``: the
     supports' play enters the static state's Newton iteration, ``static_state``), test
     train 2 at 30 mph. Same bound as above."""
-    base = crossing_from_document(tomllib.loads(EXAMPLE.read_text(encoding="utf-8")))
-    structure = base.structure
-    supports = tuple(
-        replace(s, play=1e-3) if s.kind == "pile-bent" else s for s in structure.supports
-    )
-    scenario = replace(
-        base,
-        structure=replace(structure, supports=supports),
-        speed=30 * MPH,
-        sections=(),
-        time_step=2e-3,
-    )
+    scenario = replace(example_with_play(1e-3), speed=30 * MPH)
     assert scenario.initial == "static"
     fast = simulate_crossing(scenario)
     reference = simulate_crossing(scenario, solver="reference")

@@ -75,15 +75,13 @@ def register(actions: Any) -> None:
     calibrate.add_argument("--model", choices=("pile", "track"), default="pile")
     calibrate.add_argument(
         "--irregularity-class",
-        type=int,
-        default=6,
+        default="6",
         help="FRA class (1-6) of the track irregularity the 'irregularity' parameter scales "
         "(default %(default)s)",
     )
     calibrate.add_argument(
         "--irregularity-seed",
-        type=int,
-        default=1,
+        default="1",
         help="seed of that irregularity's one realisation (default %(default)s)",
     )
     calibrate.add_argument("--time-step", default="1 ms", help="time step (default %(default)s)")
@@ -121,6 +119,13 @@ def _pairs(option: str, items: list[str]) -> dict[str, str]:
             raise InputError(option, item, f"PARAM=VALUE with PARAM one of {', '.join(PARAMETERS)}")
         found[name] = value
     return found
+
+
+def _whole(option: str, text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise InputError(option, text, "a whole number") from None
 
 
 def _number(option: str, text: str) -> float:
@@ -258,12 +263,12 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         names, start, {n: bounds.get(n, (PARAMETERS[n].lower, PARAMETERS[n].upper)) for n in names}
     )
     out = None if arguments.out is None else output_directory("--out", arguments.out)
-    if arguments.irregularity_class not in range(1, 7):
+    irregularity_class = _whole("--irregularity-class", arguments.irregularity_class)
+    if irregularity_class not in range(1, 7):
         raise InputError("--irregularity-class", arguments.irregularity_class, "an FRA class 1-6")
+    irregularity_seed = _whole("--irregularity-seed", arguments.irregularity_seed)
     model = TrestleModel(
-        ModelOptions(
-            arguments.model, step, arguments.irregularity_class, arguments.irregularity_seed
-        ),
+        ModelOptions(arguments.model, step, irregularity_class, irregularity_seed),
         progress=lambda text: print(text, file=sys.stderr, flush=True),
     )
     if arguments.protocol is not None:
