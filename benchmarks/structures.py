@@ -8,10 +8,10 @@ Cases (issue: core v2): a 10-span trestle of 14 ft spans, both chords of lapped 
 loaded 286k cars at 40 mph. Each solver is timed on a prefix of the run's steps (the set-up,
 assembly and factorizations, timed apart); the whole run is that per-step time times its
 steps plus the set-up. Then the same trestle with 1 mm of play at every bent (a nonlinear
-step: the supports are force elements of a Newton iteration), its whole-run time against
-the linear bents' measured just before. Then the fast solver's time per step for 1 to 40
-spans, to show how it grows with the degrees of freedom. Printed: the ratio reference /
-fast per step.
+step: the supports are force elements of a Newton iteration), elastic and held, its
+whole-run time against the linear bents' measured just before. Then the fast solver's
+time per step for 1 to 40 spans, to show how it grows with the degrees of freedom.
+Printed: the ratio reference / fast per step.
 """
 
 from __future__ import annotations
@@ -51,11 +51,12 @@ def trestle(spans: int, approach: float) -> CrossingScenario:
     return CrossingScenario(replace(structure, track=track), train, 40 * MPH, time_step=1e-3)
 
 
-def with_play(scenario: CrossingScenario, play: float) -> CrossingScenario:
-    """``scenario`` with ``play`` (m) at every pile bent."""
+def with_play(scenario: CrossingScenario, play: float, held: bool = False) -> CrossingScenario:
+    """``scenario`` with ``play`` (m) at every pile bent, its seats ``held`` or not."""
     structure = scenario.structure
     supports = tuple(
-        replace(s, play=play) if s.kind == "pile-bent" else s for s in structure.supports
+        replace(s, play=play, play_held=held) if s.kind == "pile-bent" else s
+        for s in structure.supports
     )
     return replace(scenario, structure=replace(structure, supports=supports))
 
@@ -124,6 +125,19 @@ def main(argv: list[str] | None = None) -> int:
         f"elements): fast, whole runs {', '.join(f'{t:.2f}' for t in nonlinear)} s, "
         f"{crossing.histories.iterations / total:.2f} Newton iterations a step; ratio to "
         f"the linear bents' run: {nonlinear[len(nonlinear) // 2] / wholes[len(wholes) // 2]:.2f}"
+    )
+    # and with the seats held where the load pressed them (docs/structures.md, "Held seats")
+    held = with_play(scenario, 1e-3, held=True)
+    kept = []
+    for _ in range(1 if quick else 3):
+        start = time.perf_counter()
+        crossing = simulate_crossing(held)
+        kept.append(time.perf_counter() - start)
+    kept.sort()
+    print(
+        f"  the same play, held: fast, whole runs {', '.join(f'{t:.2f}' for t in kept)} s, "
+        f"{crossing.histories.iterations / total:.2f} Newton iterations a step; ratio to "
+        f"the linear bents' run: {kept[len(kept) // 2] / wholes[len(wholes) // 2]:.2f}"
     )
     print("fast solver per step against spans (20 m approaches):")
     for spans in (1, 5, 10) if quick else (1, 5, 10, 20, 40):

@@ -66,8 +66,9 @@ def test_bad_measured_rows_are_one_line(tmp_path: Path, capsys: pytest.CaptureFi
 
 def test_measured_crawl_rows_are_read_at_crawl_speed(tmp_path: Path) -> None:
     """``--measured`` rows of the crawl quantities (``rbm``, ``peak``, in m) are rows at 1 mph
-    whatever their speed column says, and only the chosen quantities are kept; a quantity
-    that is none of them is refused naming the row and listing the four."""
+    whatever their speed column says (the standing ``calib`` at 0), and only the chosen
+    quantities are kept; a quantity that is none of them is refused naming the row and
+    listing them all."""
     from railbridge.cli.calibrate_command import read_measured
     from railbridge.errors import InputError
     from railbridge.studies.calibrate import Row
@@ -75,16 +76,17 @@ def test_measured_crawl_rows_are_read_at_crawl_speed(tmp_path: Path) -> None:
     path = tmp_path / "rows.csv"
     path.write_text(
         "quantity,side,speed_mph,value\npeak,left,1,0.0063\nrbm,right,0,0.0025\n"
-        "ddf,left,30,1.30\nddf,left,50,1.43\n",
+        "ddf,left,30,1.30\nddf,left,50,1.43\ncalib,left,7,0.00268\n",
         encoding="utf-8",
     )
-    rows = read_measured(str(path), "s2", ["peak", "ddf"], (30,))
+    rows = read_measured(str(path), "s2", ["peak", "ddf", "calib"], (30,))
     assert [(m.row, m.measured) for m in rows] == [
         (Row("s2", "peak", "left", 1), 0.0063),
         (Row("s2", "ddf", "left", 30), 1.30),
+        (Row("s2", "calib", "left", 0), 0.00268),
     ]
     path.write_text("quantity,side,speed_mph,value\nstress,left,1,2.0\n", encoding="utf-8")
-    with pytest.raises(InputError, match="dlf/ddf/rbm/peak"):
+    with pytest.raises(InputError, match="dlf/ddf/trough/calib/rbm/peak"):
         read_measured(str(path), "s2", ["peak"], (30,))
 
 
@@ -183,14 +185,15 @@ def _reduced(
 def test_reduced_records_make_the_tables_rows(tmp_path: Path) -> None:
     """Rows from ``field reduce`` folders (studies.calibrate.reduced_rows), made as Tables
     5.7A, 5.8A and 5.4 are: per rail the largest wheel load and the net displacement over the
-    crawl record's, and the crawl's rigid-body movement and largest displacement; each row at
-    its record's speed (to 0.01 mph). The expected values are the ratios of the numbers
-    written here (exact to round-off). A rail whose net displacement the reduction left out
-    (null) gives no DDF."""
+    crawl record's, the run's own rigid-body movement (the trough, where it is not zero),
+    and the crawl's rigid-body movement and largest displacement; each row at its record's
+    speed (to 0.01 mph). The expected values are the ratios of the numbers written here
+    (exact to round-off). A rail whose net displacement the reduction left out (null) gives
+    no DDF."""
     from railbridge.studies.calibrate import reduced_rows
 
     crawl = _reduced(tmp_path / "c", 1.0, [100.0, 110.0], [90.0, 95.0], (4e-3, 5e-3), (1e-3, 2e-3))
-    run = _reduced(tmp_path / "r", 27.4, [120.0, 132.0], [99.0, 98.0], (5e-3, None))
+    run = _reduced(tmp_path / "r", 27.4, [120.0, 132.0], [99.0, 98.0], (5e-3, None), (0.8e-3, 0.0))
     rows = {m.row.label(): m.measured for m in reduced_rows("s2", [run, crawl])}
     assert rows == pytest.approx(
         {
@@ -201,6 +204,7 @@ def test_reduced_records_make_the_tables_rows(tmp_path: Path) -> None:
             "S2 DLF left 27.4 mph": 132.0 / 110.0,
             "S2 DDF left 27.4 mph": 5e-3 / 4e-3,
             "S2 DLF right 27.4 mph": 99.0 / 95.0,
+            "S2 TROUGH left 27.4 mph": 0.8e-3,
         },
         rel=1e-12,
     )

@@ -34,19 +34,24 @@ ROWS = [
 
 @pytest.fixture(scope="module")
 def model() -> TrestleModel:
-    return TrestleModel(ModelOptions("pile", 2e-3))
+    return TrestleModel(ModelOptions("pile", 2e-3, seats="elastic"))
 
 
-def assert_recovered(model: TrestleModel, truths: dict[str, float], rows: list[Row]) -> None:
-    """Fit ``truths``' parameters from the preset to ``rows`` made with ``truths`` plus the
-    seeded noise; each must come back within 3 of its standard errors, and those be under
-    30 % of the value (module docstring)."""
+def assert_recovered(
+    model: TrestleModel,
+    truths: dict[str, float],
+    rows: list[Row],
+    start: dict[str, float] | None = None,
+) -> None:
+    """Fit ``truths``' parameters from the preset (or ``start``) to ``rows`` made with
+    ``truths`` plus the seeded noise; each must come back within 3 of its standard errors,
+    and those be under 30 % of the value (module docstring)."""
     rng = np.random.default_rng(2026)
     data = [
         Measured(row, model.value(row, truths) * (1.0 + 0.005 * rng.standard_normal()), np.nan)
         for row in rows
     ]
-    fitted = calibrate(model, tuple(truths), data, [], max_evaluations=20).fitted
+    fitted = calibrate(model, tuple(truths), data, [], start, max_evaluations=20).fitted
     for name, truth in truths.items():
         index = fitted.names.index(name)
         error = fitted.standard_errors[index]
@@ -62,9 +67,32 @@ def test_known_parameters_are_recovered_within_their_uncertainty(
 
 
 def test_bent_play_and_stiffness_are_recovered(model: TrestleModel) -> None:
-    """The bents' play with their stiffness (the play makes the model nonlinear): the rows
-    above and the crawl rigid-body movement per rail, which the two share (the settlement
-    is about ``(1 - r) play + R/k``; the DDFs and DLFs tell them apart). Same noise and
-    criteria."""
+    """The bents' play with their stiffness, elastic seats (the play makes the model
+    nonlinear): the rows above and the crawl rigid-body movement per rail, which the two
+    share (the settlement is about ``(1 - r) play + R/k``; the DDFs and DLFs tell them
+    apart). Same noise and criteria."""
     rbm = [Row("s3", "rbm", side, 1) for side in ("left", "right")]
     assert_recovered(model, {"bent_stiffness": 1.5, "bent_play": 1.0}, ROWS + rbm)
+
+
+def test_held_play_and_stiffness_are_recovered() -> None:
+    """The same with held seats, the protocol's model: the rigid-body movement rows are then
+    the troughs the span stays down by, at crawl (``rbm``) and at 30 and 50 mph
+    (``trough``), as Table 5.4 gives them. 1.2 mm of play gives S3 troughs of 0.55-0.67 mm,
+    as its measured 0.45-0.73 mm (with less the span lifts between axles and the rows are 0,
+    which a relative residual cannot take). The fit starts at 1 mm of play, as the
+    protocol's do (``PROTOCOL_START``: from no play the held troughs are clipped at zero and
+    have no gradient). Same noise and criteria."""
+    held = TrestleModel(ModelOptions("pile", 2e-3, seats="held"))
+    troughs = [
+        Row("s3", quantity, side, speed)
+        for quantity, speeds in (("rbm", (1,)), ("trough", (30, 50)))
+        for side in ("left", "right")
+        for speed in speeds
+    ]
+    assert_recovered(
+        held,
+        {"bent_stiffness": 1.5, "bent_play": 1.2},
+        ROWS + troughs,
+        {"bent_play": 1.0},
+    )

@@ -7,7 +7,9 @@ calibrated back to known parameters in ``tests/regression/test_calibrate_synthet
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -257,6 +259,99 @@ def test_crawl_rows_are_table_5_8_plus_table_5_4() -> None:
     assert average == pytest.approx(4.63e-3, abs=0.011e-3)
 
 
+def test_trough_rows_are_table_5_4_at_speed() -> None:
+    """The rigid-body movement at speed is Table 5.4's, whose speed column the OCR lost:
+    Table 5.6 subtracts its rows 1, 2, 4 and 5 at 1, 10, 30 and 50 mph (S2's averages 2.18,
+    2.10, 1.96, 1.88 mm), so the rows at 10, 30 and 50 mph are its rows 2, 4 and 5 per rail
+    (S2 left 1.74, 1.65, 1.50 mm; S3 right 0.70, 0.51, 0.45 mm), and no thesis prediction."""
+    rows = {d.row: d for d in measured_rows(("s2", "s3"), ("trough",), (10, 30, 50))}
+    assert len(rows) == 12
+    for speed, value in ((10, 1.74), (30, 1.65), (50, 1.50)):
+        assert rows[Row("s2", "trough", "left", speed)].measured == pytest.approx(value * 1e-3)
+    for speed, value in ((10, 0.70), (30, 0.51), (50, 0.45)):
+        assert rows[Row("s3", "trough", "right", speed)].measured == pytest.approx(value * 1e-3)
+    assert all(math.isnan(d.thesis) for d in rows.values())
+    averages = [
+        0.5
+        * (
+            rows[Row("s2", "trough", "left", s)].measured
+            + rows[Row("s2", "trough", "right", s)].measured
+        )
+        for s in (10, 30, 50)
+    ]
+    assert averages == pytest.approx([2.10e-3, 1.96e-3, 1.88e-3], abs=0.006e-3)
+
+
+def test_calibration_rows_are_table_3_2() -> None:
+    """The calibration tests' midspan displacements under 31.73 kips per rail (Table 3.2):
+    S3 2.40 mm at its left rail (Figure 3.15 plots that rail alone), S2 2.68 mm, the
+    average of its two rails (Figure 3.16), at each; standing, so at no speed."""
+    rows = {d.row: d.measured for d in measured_rows(("s2", "s3"), ("calib",))}
+    assert rows == pytest.approx(
+        {
+            Row("s2", "calib", "left", 0): 2.68e-3,
+            Row("s2", "calib", "right", 0): 2.68e-3,
+            Row("s3", "calib", "left", 0): 2.40e-3,
+        },
+        rel=1e-12,
+    )
+    assert Row("s2", "calib", "left", 0).label() == "S2 CALIB left"
+
+
+def test_the_calibration_test_acts_on_the_bents_whole_stiffness() -> None:
+    """A simple span on two springs with play, 31.73 kips at midspan on each rail (each over
+    its own chord): the car standing over the span has pressed the play, so the jacks'
+    load bears on all of each spring, ``P/(2k) + P L³/48EI`` per chord (Gere and
+    Timoshenko, App. G), whatever the play (exact to round-off with Hermite elements)."""
+    from railbridge.io.units import KIP
+    from railbridge.model.structure import Chord, StringerLine, Structure, Support
+    from railbridge.presets import load_train
+    from railbridge.studies.calibrate import TRAIN, calibration_deflection
+
+    ei, k, span = 2.0e7, 1.0e8, 4.0
+    line = StringerLine((ei,), ())
+    chord = Chord((line,), (600.0,))
+    for play in (0.0, 2e-3):
+        spring = Support("spring", stiffness=k, play=play, play_held=True)
+        structure = Structure(
+            name="calibration",
+            spans=(span,),
+            supports=(spring, spring),
+            chords=(chord, chord),
+            chord_spacing=2.0,
+            rail_offsets=(0.0, 2.0),
+            elements_per_span=(8,),
+        )
+        load = 31.73 * KIP
+        expected = load / (2 * k) + load * span**3 / (48 * ei)
+        value = calibration_deflection(structure, load_train(TRAIN), 0)
+        assert value == pytest.approx((expected, expected), rel=1e-10)
+
+
+def test_held_seats_make_the_crawl_rbm_the_trough() -> None:
+    """With held seats the model's crawl rigid-body movement is what Section 5.1.3 reads off
+    the plots: the least quasi-static midspan displacement while the train passes. On S2's
+    trestle with 2 mm of play the held bents keep the span down between the cars by about
+    their play, ``(1 - r)`` of it once unloaded (1.9 mm), plus what the axles on the
+    neighbouring spans press (measured 2.11 mm); 1 mm and the crawl peak bound it. The
+    elastic model springs back and has no such trough: its row is the bents' settlement,
+    also below the peak."""
+    from railbridge.studies.calibrate import ModelOptions, TrestleModel
+
+    values = {"bent_play": 2.0, "fixity": 0.2}
+    held = TrestleModel(ModelOptions(seats="held"))
+    elastic = TrestleModel(ModelOptions(seats="elastic"))
+    trough = held.rigid_body_movement("s2", values)
+    peak = held.crawl_peak("s2", values)
+    for side in (0, 1):
+        assert 1.0e-3 < trough[side] < peak[side]
+        assert elastic.rigid_body_movement("s2", values)[side] < peak[side]
+    structure, _ = held._built("s2", values)
+    assert all(s.play_held for s in structure.supports if s.play > 0.0)
+    with pytest.raises(InputError, match="seats"):
+        ModelOptions(seats="sticky")
+
+
 def test_crawl_peak_of_a_simple_span_is_the_closed_form() -> None:
     """On the simple span (the S2 variant of ``trestle_effects``), the model's crawl peak
     (beam-element influence lines, train 2 rolled over both rails) is the closed-form
@@ -405,8 +500,22 @@ def test_crawl_rows_are_continuous_as_the_play_vanishes(kind: str) -> None:
     train = load_train(TRAIN)
     linear = apply(structure, train, {"fixity": 0.2})[0]
     played = apply(structure, train, {"fixity": 0.2, "bent_play": 1e-6})[0]
+    held = replace(
+        played, supports=tuple(replace(s, play_held=s.play > 0.0) for s in played.supports)
+    )
     span = BRIDGES["s2"].span
     for quantity in (crawl_peak, rigid_body_movement):
         np.testing.assert_allclose(
             quantity(played, train, span), quantity(linear, train, span), rtol=1e-6
         )
+    # held seats, and the trough the held model's crawl row reads (the least midspan
+    # displacement while the train passes: 0 where the span lifts between axles)
+    np.testing.assert_allclose(
+        crawl_peak(held, train, span), crawl_peak(linear, train, span), rtol=1e-6
+    )
+    np.testing.assert_allclose(
+        rigid_body_movement(held, train, span, "trough"),
+        rigid_body_movement(linear, train, span, "trough"),
+        rtol=1e-6,
+        atol=1e-9,
+    )

@@ -200,6 +200,12 @@ class CoupledSystem:
         wheels = int(np.count_nonzero(self.wheels.dof >= 0))
         return wheels + self.wedges.count + self.structure.seats.count
 
+    @property
+    def memory_count(self) -> int:
+        """What the elements carry from step to step: a slip per wedge, then the play taken
+        up per support with play (:func:`railbridge.assembly.laws.evaluate`)."""
+        return self.wedges.count + self.structure.seats.count
+
     def element_laws(self) -> ElementLaws:
         """The laws of the force elements (:mod:`railbridge.assembly.laws`), gathered once
         per system (the reference loop evaluates them every iteration)."""
@@ -222,6 +228,7 @@ class CoupledSystem:
             stick_stiffness=wedges.stick_stiffness,
             seat_stiffness=np.ascontiguousarray(self.structure.seats.stiffness, dtype=float),
             seat_play=np.ascontiguousarray(self.structure.seats.play, dtype=float),
+            seat_held=np.ascontiguousarray(self.structure.seats.held, dtype=np.bool_),
         )
 
     @property

@@ -115,7 +115,7 @@ class ElementLaws(NamedTuple):
     """The laws of a system's force elements: its coupled wheels (contact, ``law`` and one
     entry each in ``stiffness`` ... ``static_load``), then its wedges (one entry each in
     ``control_force`` ... ``stick_stiffness``), then the supports' play (one entry each in
-    ``seat_stiffness`` and ``seat_play``)."""
+    ``seat_stiffness``, ``seat_play`` and ``seat_held``)."""
 
     law: int
     stiffness: Array
@@ -129,18 +129,26 @@ class ElementLaws(NamedTuple):
     stick_stiffness: Array
     seat_stiffness: Array = np.zeros(0)
     seat_play: Array = np.zeros(0)
+    seat_held: NDArray[np.bool_] = np.zeros(0, dtype=np.bool_)
 
 
 @njit(cache=True)
-def seat(stiffness: float, play: float, stroke: float) -> tuple[float, float]:  # pragma: no cover
-    """``(φ, ∂φ/∂s)`` of a support's play (:class:`railbridge.assembly.structure.Seats`):
-    ``(1 - r) k`` (``stiffness``) times ``s - play`` above the play, ``s`` below 0, and 0
-    between."""
+def seat(
+    stiffness: float, play: float, held: bool, stroke: float, taken: float
+) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """``(φ, ∂φ/∂s, p')`` of a support's play (:class:`railbridge.assembly.structure.Seats`),
+    ``p`` (``taken``) the play taken up before (0 unless the seat is held): ``(1 - r) k``
+    (``stiffness``) times ``s - play`` above the play, ``s - p`` below ``p``, and 0 between.
+    A held seat keeps the largest settlement it reaches, up to the play, as its new ``p``;
+    an elastic one keeps ``p = 0``."""
+    after = taken
+    if held:
+        after = max(taken, min(stroke, play))
     if stroke > play:
-        return stiffness * (stroke - play), stiffness
-    if stroke < 0.0:
-        return stiffness * stroke, stiffness
-    return 0.0, 0.0
+        return stiffness * (stroke - play), stiffness, after
+    if stroke < taken:
+        return stiffness * (stroke - taken), stiffness, after
+    return 0.0, 0.0, after
 
 
 @njit(cache=True)
@@ -158,11 +166,12 @@ def evaluate(
 
     ``stroke`` and ``rate``: each element's compression and its rate (wheels first, then
     wedges, then the supports' play; the rates of the last two are unused); ``slip`` the
-    wedges' slips at the step before.
+    elements' memory at the step before: the wedges' slips, then the play each support has
+    taken up (:func:`seat`).
     ``force``: ``F - P`` for a wheel, the friction force for a wedge, ``φ`` for a
     support's play; ``tangent``:
     ``∂/∂δ + rate_factor ∂/∂δ̇`` (``rate_factor = γ/(βΔt)`` within a step, 0 for a static
-    state); ``new_slip``: the wedges' slips after it.
+    state); ``new_slip``: the same memory after it.
     """
     wheels = laws.static_load.size
     for i in range(wheels):
@@ -190,11 +199,19 @@ def evaluate(
         force[wheels + e] = value
         tangent[wheels + e] = slope
         new_slip[e] = after
-    first = wheels + laws.control_force.size
+    wedges = laws.control_force.size
+    first = wheels + wedges
     for b in range(laws.seat_stiffness.size):
-        value, slope = seat(laws.seat_stiffness[b], laws.seat_play[b], stroke[first + b])
+        value, slope, after = seat(
+            laws.seat_stiffness[b],
+            laws.seat_play[b],
+            laws.seat_held[b],
+            stroke[first + b],
+            slip[wedges + b],
+        )
         force[first + b] = value
         tangent[first + b] = slope
+        new_slip[wedges + b] = after
 
 
 @njit(cache=True)

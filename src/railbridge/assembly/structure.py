@@ -32,6 +32,7 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from railbridge.assembly import beam
@@ -212,12 +213,14 @@ class Seats:
     """The supports with play (:attr:`railbridge.model.structure.Support.play`), one force
     element per support and chord: the part of the spring that bears only once the play is
     taken up. The seated part, ``r k``, is in the structure's stiffness matrix; the element
-    adds ``φ = (1 - r) k (s - play)`` above the play, ``(1 - r) k s`` below 0 (a support
-    lifted from where it rests unloaded bears on all of its stiffness) and nothing between,
-    along its spring's degree of freedom (the chord over the support, or its cap), ``s``
-    that degree of freedom's displacement from the dead-load state (railbridge's
-    displacements are the live load's): a dead band, so that as the play vanishes the
-    spring becomes the linear one.
+    adds ``φ = (1 - r) k (s - play)`` above the play, ``(1 - r) k (s - p)`` below ``p`` (a
+    support lifted from its seat bears on all of its stiffness) and nothing between, along
+    its spring's degree of freedom (the chord over the support, or its cap), ``s`` that
+    degree of freedom's displacement from the dead-load state (railbridge's displacements
+    are the live load's): a dead band, so that as the play vanishes the spring becomes the
+    linear one. ``p``, the play taken up, is 0 for an elastic seat; a held one
+    (:attr:`~railbridge.model.structure.Support.play_held`) keeps the largest settlement it
+    has reached, up to the play (:func:`railbridge.assembly.laws.seat`).
 
     Attributes
     ----------
@@ -229,6 +232,8 @@ class Seats:
         The settlement (m) at which it does.
     support, chord:
         Which support (0-based) and chord (1, 2) each element is under.
+    held:
+        Whether the seat stays where the load pressed it.
     """
 
     dof: IndexArray
@@ -236,32 +241,47 @@ class Seats:
     play: Array
     support: IndexArray
     chord: IndexArray
+    held: NDArray[np.bool_]
 
     @classmethod
     def none(cls) -> Seats:
         """No supports with play."""
         empty = np.zeros(0)
-        return cls(
-            np.zeros(0, dtype=int), empty, empty, np.zeros(0, dtype=int), np.zeros(0, dtype=int)
-        )
+        none = np.zeros(0, dtype=int)
+        return cls(none, empty, empty, none, none, np.zeros(0, dtype=bool))
 
     @property
     def count(self) -> int:
         """The number of elements."""
         return int(self.dof.size)
 
-    def force(self, stroke: ArrayLike) -> Array:
+    @property
+    def any_held(self) -> bool:
+        """Whether a seat keeps the play it has taken up (the static state then depends on
+        the path of the load)."""
+        return bool(np.any(self.held))
+
+    def force(self, stroke: ArrayLike, taken: ArrayLike = 0.0) -> Array:
         """``φ`` at the displacements ``stroke`` (``(..., count)``) of the elements'
-        degrees of freedom."""
+        degrees of freedom, ``taken`` the play taken up before."""
         s = np.asarray(stroke, dtype=float)
-        beyond = np.maximum(0.0, s - self.play) + np.minimum(0.0, s)
+        p = np.asarray(taken, dtype=float)
+        beyond = np.maximum(0.0, s - self.play) + np.minimum(0.0, s - p)
         return np.asarray(self.stiffness * beyond, dtype=float)
 
-    def piece(self, stroke: ArrayLike) -> NDArray[np.int_]:
-        """Which linear piece of the law each stroke is on: -1 below 0, 0 within the play,
-        1 beyond it."""
+    def piece(self, stroke: ArrayLike, taken: ArrayLike = 0.0) -> NDArray[np.int_]:
+        """Which linear piece of the law each stroke is on: -1 below the play taken up, 0
+        within the play, 1 beyond it."""
         s = np.asarray(stroke, dtype=float)
-        return np.asarray((s > self.play).astype(int) - (s < 0.0).astype(int))
+        return np.asarray((s > self.play).astype(int) - (s < taken).astype(int))
+
+    def taken_after(self, stroke: ArrayLike, taken: ArrayLike = 0.0) -> Array:
+        """The play taken up after the displacements ``stroke``: a held seat's largest
+        settlement so far, up to its play; 0 for an elastic one."""
+        s = np.asarray(stroke, dtype=float)
+        p = np.asarray(taken, dtype=float)
+        pressed = np.maximum(p, np.minimum(s, self.play))
+        return np.asarray(np.where(self.held, pressed, 0.0), dtype=float)
 
 
 @dataclass(frozen=True)
@@ -758,7 +778,7 @@ def build_structure(structure: Structure) -> StructureSystem:
 
 def _seats(structure: Structure, mesh: Mesh, numbering: Numbering, free_index: IndexArray) -> Seats:
     """The force elements of the supports with play (:class:`Seats`)."""
-    dof, stiffness, play, support, chord = [], [], [], [], []
+    dof, stiffness, play, support, chord, held = [], [], [], [], [], []
     for k, described in enumerate(structure.supports):
         if not described.play > 0.0:
             continue
@@ -773,6 +793,7 @@ def _seats(structure: Structure, mesh: Mesh, numbering: Numbering, free_index: I
             play.append(described.play)
             support.append(k)
             chord.append(c + 1)
+            held.append(described.play_held)
     if not dof:
         return Seats.none()
     return Seats(
@@ -781,6 +802,7 @@ def _seats(structure: Structure, mesh: Mesh, numbering: Numbering, free_index: I
         np.array(play, dtype=float),
         np.array(support, dtype=int),
         np.array(chord, dtype=int),
+        np.array(held, dtype=bool),
     )
 
 
@@ -864,7 +886,8 @@ def static_sections(
     ``y₀`` those of the seated structure under the wheels and ``H`` the seated flexibility
     between them, by Newton's method on the dead-band law (exact once the set of supports
     whose play is taken up stops changing); each output is then its seated value less
-    ``rᵀ K⁻¹ E φ``.
+    ``rᵀ K⁻¹ E φ``. With held seats (:attr:`Seats.held`) the rows of ``positions`` are a
+    path, the load moving from rest through them in order (:func:`seat_forces`).
     """
     x = np.atleast_2d(np.asarray(positions, dtype=float))
     rail = np.asarray(rails, dtype=int).reshape(-1)
@@ -904,8 +927,25 @@ SEAT_ITERATIONS = 50
 def seat_forces(seats: Seats, flexibility: Array, free: Array) -> Array:
     """The elements' forces ``φ`` (``(states, count)``) solving ``y = free - H φ(y)`` at
     every state, ``H`` the ``flexibility`` between their degrees of freedom (symmetric
-    positive definite) and ``free`` their displacements without them."""
+    positive definite) and ``free`` their displacements without them. With held seats the
+    states are taken in order, as a path of the load from rest: each starts from the play
+    taken up by the states before it (:meth:`Seats.taken_after`)."""
     y0 = np.atleast_2d(np.asarray(free, dtype=float))
+    if seats.any_held:
+        phi, converged = _held_path(
+            seats.stiffness,
+            seats.play,
+            seats.held,
+            np.ascontiguousarray(flexibility, dtype=float),
+            np.ascontiguousarray(y0),
+            SEAT_ITERATIONS,
+        )
+        if not converged:
+            raise SimulationError(
+                "the supports' play did not settle in a static state "
+                f"(after {SEAT_ITERATIONS} iterations)"
+            )
+        return np.asarray(phi, dtype=float)
     y = y0.copy()
     eye = np.eye(seats.count)
     for _ in range(SEAT_ITERATIONS):
@@ -920,6 +960,60 @@ def seat_forces(seats: Seats, flexibility: Array, free: Array) -> Array:
     raise SimulationError(
         f"the supports' play did not settle in a static state (after {SEAT_ITERATIONS} iterations)"
     )
+
+
+@njit(cache=True)
+def _held_path(
+    stiffness: Array,
+    play: Array,
+    held: NDArray[np.bool_],
+    flexibility: Array,
+    free: Array,
+    most: int,
+) -> tuple[Array, bool]:  # pragma: no cover - compiled
+    """:func:`seat_forces` along a path of states: Newton's method on each state's
+    piecewise-linear law from the play taken up before it, which it then updates."""
+    states, count = free.shape
+    phi = np.zeros((states, count))
+    taken = np.zeros(count)
+    y = np.zeros(count)
+    piece = np.zeros(count, dtype=np.int64)
+    eye = np.eye(count)
+    for t in range(states):
+        for i in range(count):
+            y[i] = free[t, i]
+        settled = False
+        for _ in range(most):
+            force = np.zeros(count)
+            slope = np.zeros(count)
+            for i in range(count):
+                piece[i] = (1 if y[i] > play[i] else 0) - (1 if y[i] < taken[i] else 0)
+                if piece[i] == 1:
+                    force[i] = stiffness[i] * (y[i] - play[i])
+                elif piece[i] == -1:
+                    force[i] = stiffness[i] * (y[i] - taken[i])
+                slope[i] = stiffness[i] if piece[i] != 0 else 0.0
+            residual = y - free[t] + flexibility @ force
+            jacobian = eye + flexibility * slope[np.newaxis, :]
+            y = y - np.linalg.solve(jacobian, residual)
+            same = True
+            for i in range(count):
+                now = (1 if y[i] > play[i] else 0) - (1 if y[i] < taken[i] else 0)
+                if now != piece[i]:
+                    same = False
+            if same:  # the law is linear on each piece
+                settled = True
+                break
+        if not settled:
+            return phi, False
+        for i in range(count):
+            if y[i] > play[i]:
+                phi[t, i] = stiffness[i] * (y[i] - play[i])
+            elif y[i] < taken[i]:
+                phi[t, i] = stiffness[i] * (y[i] - taken[i])
+            if held[i]:
+                taken[i] = max(taken[i], min(y[i], play[i]))
+    return phi, True
 
 
 def support_reactions(

@@ -43,14 +43,17 @@ def register(actions: Any) -> None:
     )
     calibrate.add_argument(
         "--quantities",
-        default="dlf,ddf,rbm,peak",
-        help="measured quantities fitted: dlf (Table 5.7A), ddf (5.8A), rbm (crawl rigid-body "
-        "movement, 5.4), peak (crawl largest displacement, 5.8 + 5.4) (default %(default)s)",
+        default="dlf,ddf,trough,calib,rbm,peak",
+        help="measured quantities fitted: dlf (Table 5.7A), ddf (5.8A), trough (rigid-body "
+        "movement at speed, 5.4), calib (calibration test's midspan displacement, 3.2), rbm "
+        "(crawl rigid-body movement, 5.4), peak (crawl largest displacement, 5.8 + 5.4) "
+        "(default %(default)s)",
     )
     calibrate.add_argument(
         "--measured",
         help="CSV of measured rows replacing the tables' (columns quantity, side, speed_mph, "
-        "value; quantity dlf, ddf, rbm or peak (m); side left or right), e.g. from reduced records",
+        "value; quantity dlf, ddf, trough, calib, rbm or peak (the last four in m); side left "
+        "or right), e.g. from reduced records",
     )
     calibrate.add_argument(
         "--records",
@@ -73,6 +76,13 @@ def register(actions: Any) -> None:
         "--bounds", nargs="*", default=[], metavar="P=LO:HI", help="bounds, e.g. chord_ei=0.5:2"
     )
     calibrate.add_argument("--model", choices=("pile", "track"), default="pile")
+    calibrate.add_argument(
+        "--seats",
+        choices=("held", "elastic"),
+        default="held",
+        help="the bents' seats once their play is pressed: held there until the train has gone, "
+        "or springing back out of it (default %(default)s)",
+    )
     calibrate.add_argument(
         "--irregularity-class",
         default="6",
@@ -138,6 +148,12 @@ def _number(option: str, text: str) -> float:
     return value
 
 
+def _static_speed(quantity: str) -> int:
+    """The speed (mph) a static row is at: 0 for the standing calibration test, 1 (crawl)
+    for the others."""
+    return 0 if quantity == "calib" else 1
+
+
 def read_measured(
     path: str, bridge: str, quantities: list[str], speeds: tuple[int, ...]
 ) -> list[Any]:
@@ -169,7 +185,11 @@ def read_measured(
         crawl = quantity in CRAWL_QUANTITIES
         if quantity in quantities and (crawl or speed in speeds):
             rows.append(
-                Measured(Row(bridge, quantity, side, 1 if crawl else speed), value, math.nan)
+                Measured(
+                    Row(bridge, quantity, side, _static_speed(quantity) if crawl else speed),
+                    value,
+                    math.nan,
+                )
             )
     if not rows:
         raise InputError("--measured", path, "at least one row of the chosen quantities and speeds")
@@ -183,7 +203,8 @@ def split_records(
     fitted_quantities: list[str],
 ) -> tuple[list[Any], list[Any]]:
     """The rows of ``--records`` fitted (the ``fitted_quantities`` at the ``--on`` speeds,
-    and the crawl rows) and predicted (DLF and DDF at the ``--predict`` speeds),
+    and the crawl rows) and predicted (DLF and DDF at the ``--predict`` speeds; a trough is
+    fitted, never predicted),
     each speed matched to its record's whole mph; one line naming the option if a speed
     has no record, or a record no speed."""
     from railbridge.studies.calibrate import nearest_mph
@@ -212,7 +233,7 @@ def split_records(
     predicted = [
         m
         for m in rows
-        if m.row.quantity not in CRAWL_QUANTITIES and nearest_mph(m.row.speed) in predict_speeds
+        if m.row.quantity in ("dlf", "ddf") and nearest_mph(m.row.speed) in predict_speeds
     ]
     if not fitted:
         raise InputError("--on", list(fit_speeds), "speeds whose records give rows to fit")
@@ -268,7 +289,7 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         raise InputError("--irregularity-class", arguments.irregularity_class, "an FRA class 1-6")
     irregularity_seed = _whole("--irregularity-seed", arguments.irregularity_seed)
     model = TrestleModel(
-        ModelOptions(arguments.model, step, irregularity_class, irregularity_seed),
+        ModelOptions(arguments.model, step, irregularity_class, irregularity_seed, arguments.seats),
         progress=lambda text: print(text, file=sys.stderr, flush=True),
     )
     if arguments.protocol is not None:
@@ -315,7 +336,7 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
             recorded = reduced_rows(
                 arguments.bridge,
                 arguments.records,
-                ("dlf", "ddf", *crawl),
+                ("dlf", "ddf", "trough", *crawl),
                 arguments.records_location,
             )
             fit_rows, predicted_recorded = split_records(
@@ -405,7 +426,8 @@ def print_calibration(result: Any) -> None:
             + ("  +/- (standard error)" if title == "predicted rows" else "")
         )
         for p in rows:
-            scale, unit = (1e3, " mm") if p.row.quantity in CRAWL_QUANTITIES else (1.0, "")
+            in_metres = p.row.quantity in (*CRAWL_QUANTITIES, "trough")
+            scale, unit = (1e3, " mm") if in_metres else (1.0, "")
             error = (
                 "" if math.isnan(p.after_standard_error) else f" +/- {p.after_standard_error:.4f}"
             )

@@ -22,7 +22,8 @@ track over the approaches is modelled, its track::
     cap_mass = "600 kg"
     bearing_stiffness = "5e8 N/m"
     # play = "1.5 mm"             (spring, pile-bent: settlement on a fraction of the
-    # play_stiffness_ratio = 0.05  stiffness before the support bears on all of it)
+    # play_stiffness_ratio = 0.05  stiffness before the support bears on all of it;
+    # play_held = true             held where the load pressed it, default false)
 
     [track]
     rail_flexural_rigidity = "5.46e6 N*m^2"
@@ -83,6 +84,7 @@ SUPPORT_KEYS = {
     "bearing_stiffness",
     "play",
     "play_stiffness_ratio",
+    "play_held",
 }
 TRACK_KEYS = {
     "rail_flexural_rigidity",
@@ -156,17 +158,25 @@ def _support(table: Any, where: str) -> Support:
     ratio = section.get("play_stiffness_ratio", Support.play_stiffness_ratio)
     if isinstance(ratio, bool) or not isinstance(ratio, int | float):
         raise InputError(f"{where}.play_stiffness_ratio", ratio, "a number above 0 and below 1")
+    held = section.get("play_held", False)
+    if not isinstance(held, bool):
+        raise InputError(f"{where}.play_held", held, "true or false")
     if kind == "spring":
-        extra = sorted(set(section) - {"kind", "stiffness", "play", "play_stiffness_ratio"})
+        allowed = {"kind", "stiffness", "play", "play_stiffness_ratio", "play_held"}
+        extra = sorted(set(section) - allowed)
         if extra:
             raise InputError(
                 f"{where}.{extra[0]}",
                 section[extra[0]],
-                "only kind, stiffness, play and play_stiffness_ratio",
+                "only kind, stiffness, play, play_stiffness_ratio and play_held",
             )
         try:
             return Support(
-                "spring", stiffness=stiffness, play=play, play_stiffness_ratio=float(ratio)
+                "spring",
+                stiffness=stiffness,
+                play=play,
+                play_stiffness_ratio=float(ratio),
+                play_held=held,
             )
         except InputError as error:
             raise error.within(where) from None
@@ -184,6 +194,7 @@ def _support(table: Any, where: str) -> Support:
             bearing_stiffness=bearing,
             play=play,
             play_stiffness_ratio=float(ratio),
+            play_held=held,
         )
     except InputError as error:
         raise error.within(where) from None

@@ -218,6 +218,14 @@ class Support:
         ``r``, the fraction of ``stiffness`` that acts until the play is taken up: above 0
         (the seat is never quite free, and a chord hinged over its bents keeps a support)
         and below 1.
+    play_held:
+        With play: whether the seat stays where the load has pressed it (friction in the
+        loose seat, cap or piles holds it down until the train has gone) rather than
+        springing back out of its play when the load leaves. Held, the play taken up so
+        far, ``p`` (the largest settlement reached, up to ``play``), is the new seat: below
+        it the support bears on all of ``k`` from ``p``, so that an unloaded span stays down
+        by about ``p``, as the measured troughs between axles do (Section 5.1.3, Table 5.4).
+        Without play it changes nothing.
     """
 
     kind: SupportKind = "rigid"
@@ -227,6 +235,7 @@ class Support:
     bearing_stiffness: float = math.inf
     play: float = 0.0
     play_stiffness_ratio: float = 0.05
+    play_held: bool = False
 
     def __post_init__(self) -> None:
         if self.kind not in ("rigid", "spring", "pile-bent", "free"):
@@ -244,6 +253,8 @@ class Support:
             raise InputError(
                 "play_stiffness_ratio", self.play_stiffness_ratio, "a fraction above 0 and below 1"
             )
+        if not isinstance(self.play_held, bool):
+            raise InputError("play_held", self.play_held, "true or false")
         if self.kind == "pile-bent":
             if not self.bearing_stiffness > 0.0:
                 raise InputError(

@@ -305,8 +305,13 @@ class Crossing:
         seats = structure.seats
         here = np.flatnonzero((seats.support == support) & (seats.chord == chord))
         for element in here:  # the part of the spring outside its play
+            settlement = u[:, dof]
+            taken = np.zeros_like(settlement)
+            if seats.held[element]:  # the largest settlement so far, up to the play
+                taken = np.clip(np.maximum.accumulate(settlement), 0.0, seats.play[element])
             force = force + seats.stiffness[element] * (
-                np.maximum(0.0, u[:, dof] - seats.play[element]) + np.minimum(0.0, u[:, dof])
+                np.maximum(0.0, settlement - seats.play[element])
+                + np.minimum(0.0, settlement - taken)
             )
         return np.asarray(force, dtype=float)
 

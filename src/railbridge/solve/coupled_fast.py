@@ -59,9 +59,9 @@ from railbridge.solve.coupled_nonlinear import (
     TOLERANCE,
     directions,
     element_forces,
+    initial_memory,
     irregularity_of,
     static_loads,
-    wedge_slice,
 )
 from railbridge.solve.excitation import tabulate
 
@@ -279,9 +279,9 @@ def _elements(
     u: Array,
     v: Array,
 ) -> tuple[Elements, Memory, Array, Array]:
-    """The kernel's element bundle, the elements' memory at the start (the wedges' slips
-    set so that they start without friction) and their part ``G φ`` of the internal force,
-    and the static loads at step 0."""
+    """The kernel's element bundle, the elements' memory at the start
+    (:func:`~railbridge.solve.coupled_nonlinear.initial_memory`) and their part ``G φ`` of
+    the internal force, and the static loads at step 0."""
     wheels = system.wheels
     coupled = np.flatnonzero(wheels.dof >= 0)
     wedges = system.wedges
@@ -307,7 +307,7 @@ def _elements(
     seat_columns = structure_factor.solve(unit) if seats.count else unit
     g = directions(system, start.index[0], start.weight[0])
     r, rate = irregularity_of(system, start, 0)
-    slip = np.ascontiguousarray((g.T @ u)[wedge_slice(system)], dtype=np.float64)
+    slip = initial_memory(system, g.T @ u)
     state = element_forces(system, g.T @ u - r, g.T @ v - rate, 0.0, slip)
     elements = Elements(
         laws=system.element_laws(),

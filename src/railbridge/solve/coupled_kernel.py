@@ -453,7 +453,8 @@ class Elements(NamedTuple):
 
 
 class Memory(NamedTuple):
-    """What the elements carry from step to step: their forces ``φ`` and the wedges' slips."""
+    """What the elements carry from step to step: their forces ``φ`` and their memory (the
+    wedges' slips, then the play each support has taken up)."""
 
     force: Array
     slip: Array
@@ -510,7 +511,6 @@ def advance_nonlinear(
     s = c.band.rows.shape[0]
     wheels = c.coupled.size
     m = e.dofs.shape[0]
-    wedges = e.laws.control_force.size
     seats = e.seat_block.shape[0]
     first_seat = m - seats
     previous_load = np.empty(n)
@@ -534,7 +534,7 @@ def advance_nonlinear(
     factored = np.full(m, -1.0)
     root = np.empty(m)
     residual = np.empty(m)
-    new_slip = np.empty(max(wedges, 0))
+    new_slip = np.empty(memory.slip.size)
     lam = np.empty(m)
     base = np.empty(m)
     correction = np.empty(m)
@@ -642,7 +642,7 @@ def advance_nonlinear(
         for i in range(m):
             lam[i] = (1.0 - af) * force[i]
             memory.force[i] = force[i]
-        for i in range(wedges):
+        for i in range(new_slip.size):
             memory.slip[i] = new_slip[i]
         # z = x₀ - A₀⁻¹ G λ: +N_i λ_i on the structure, -A_v⁻¹ G_v λ on the vehicles
         _spread_solve(c, idx, w, lam, spread, solved)

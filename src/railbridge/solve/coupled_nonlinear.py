@@ -140,7 +140,8 @@ def static_loads(system: CoupledSystem, table: Excitation, row: int) -> Array:
 
 
 class ElementState(NamedTuple):
-    """The elements' forces ``φ`` and tangents at a state, and the wedges' slips after it."""
+    """The elements' forces ``φ`` and tangents at a state, and their memory after it (the
+    wedges' slips, then the play each support has taken up)."""
 
     force: Array
     tangent: Array
@@ -151,13 +152,13 @@ def element_forces(
     system: CoupledSystem, stroke: Array, rate: Array, rate_factor: float, slip: Array
 ) -> ElementState:
     """Every element's ``φ`` and tangent at compressions ``stroke`` and rates ``rate``
-    (:func:`railbridge.assembly.laws.evaluate`)."""
+    (:func:`railbridge.assembly.laws.evaluate`), ``slip`` their memory before."""
     m = system.element_count
     if np.size(stroke) != m or np.size(rate) != m:
         raise ValueError(f"{np.size(stroke)} strokes and {np.size(rate)} rates for {m} elements")
     force = np.zeros(m)
     tangent = np.zeros(m)
-    after = np.zeros(system.wedges.count)
+    after = np.zeros(system.memory_count)
     evaluate(
         system.element_laws(),
         np.ascontiguousarray(stroke, dtype=np.float64),
@@ -199,7 +200,7 @@ def static_state(
             stiffness.tocsc(), wheel_load(system, table, row, static=True)
         )
     z = np.asarray(start, dtype=np.float64).copy()
-    none = np.zeros(0)
+    none = np.zeros(seats)  # nothing taken up yet: the load's first state
     friction_free = system_without_wedges(system)
     floor = np.r_[
         REGULAR * system.wheels.contact_stiffness[system.wheels.dof >= 0], np.zeros(seats)
@@ -229,6 +230,17 @@ def static_state(
         "the static state under the train did not converge: a vehicle may have no wheel on "
         "the rail (check the irregularity under the train at the start and the vehicles' "
         "static wheel loads)"
+    )
+
+
+def initial_memory(system: CoupledSystem, strokes: Array) -> Array:
+    """The elements' memory at a starting state of element strokes ``strokes`` (``Gᵀ z``):
+    the wedges' slips set so that they start without friction, and the play each held seat
+    has taken up to get there (:meth:`~railbridge.assembly.structure.Seats.taken_after`)."""
+    seats = system.structure.seats
+    at_seats = strokes[system.element_count - seats.count :]
+    return np.ascontiguousarray(
+        np.r_[strokes[wedge_slice(system)], seats.taken_after(at_seats)], dtype=np.float64
     )
 
 
@@ -280,7 +292,7 @@ def integrate_nonlinear(
     u, v = (np.zeros(n), np.zeros(n)) if initial is None else (initial[0].copy(), initial[1].copy())
     g = directions(system, table.index[0], table.weight[0])
     r, rate = irregularity_of(system, table, 0)
-    slip = np.asarray((g.T @ u)[wedge_slice(system)], dtype=float)
+    slip = initial_memory(system, g.T @ u)
     state = element_forces(system, g.T @ u - r, g.T @ v - rate, 0.0, slip)
     load = static_loads(system, table, 0)
     internal = linear.stiffness @ u + linear.damping @ v + g @ state.force

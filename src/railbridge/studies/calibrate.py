@@ -53,6 +53,7 @@ from railbridge.assembly.structure import build_structure, influence_line, stati
 from railbridge.assembly.wheels import wheel_table
 from railbridge.errors import InputError
 from railbridge.field.reduce import ReducedRecord, read_reduction
+from railbridge.io.units import KIP
 from railbridge.model import THESIS_GRAVITY
 from railbridge.model.crossing import CrossingScenario
 from railbridge.model.scenario import VehicleState
@@ -94,9 +95,23 @@ RANK_TOLERANCE = 1e-6
 #: The speeds of the measured ratio rows (Tables 5.7A, 5.8A); 1 mph is the crawl reference.
 SPEEDS = (10, 30, 50)
 TRAIN = "uppal1990-test-train-2"
-TABLES = {"dlf": "5.7A", "ddf": "5.8A", "rbm": "5.4", "peak": "5.8+5.4"}
+TABLES = {
+    "dlf": "5.7A",
+    "ddf": "5.8A",
+    "trough": "5.4",
+    "calib": "3.2",
+    "rbm": "5.4",
+    "peak": "5.8+5.4",
+}
+#: The rows of Table 5.4 at the speeds of the measured rows (its speed column is lost in the
+#: OCR; Table 5.6 subtracts rows 1, 2, 4 and 5 at 1, 10, 30 and 50 mph; row 3 is left out).
+TABLE_5_4_ROWS = {1: 0, 10: 1, 30: 3, 50: 4}
 
 SIDES = ("left", "right")
+#: The calibration tests' rows of Table 3.2 (displacement at midspan of the span under the
+#: heaviest wheel load, 31.73 kips, at each rail) and the rails they were measured at: S3's
+#: left rail alone (Figure 3.15), S2's average of both (Figure 3.16), fitted at each.
+CALIBRATION_ROWS = {"s3": ("BDB span S3", ("left",)), "s2": ("ODB span S2", SIDES)}
 
 
 @dataclass(frozen=True)
@@ -229,10 +244,9 @@ class Row:
         return TABLES[self.quantity]
 
     def label(self) -> str:
-        """E.g. ``S2 DDF left 50 mph``."""
-        return (
-            f"{BRIDGES[self.bridge].label} {self.quantity.upper()} {self.side} {self.speed:g} mph"
-        )
+        """E.g. ``S2 DDF left 50 mph`` (``S2 CALIB left`` for the standing calibration)."""
+        speed = "" if self.quantity == "calib" else f" {self.speed:g} mph"
+        return f"{BRIDGES[self.bridge].label} {self.quantity.upper()} {self.side}{speed}"
 
 
 @dataclass(frozen=True)
@@ -255,9 +269,23 @@ def measured_rows(
     for key in bridges:
         bridge = BRIDGES[key]
         for quantity in quantities:
+            offset = 1 if key == "s3" else 4
+            if quantity == "trough":
+                for speed in speeds:
+                    rigid = data["table_5_4"]["rows"][TABLE_5_4_ROWS[speed]]
+                    for index, side in enumerate(SIDES):
+                        value = float(rigid[offset + index]) * 1e-3
+                        found.append(Measured(Row(key, quantity, side, speed), value, math.nan))
+                continue
+            if quantity == "calib":
+                case, sides = CALIBRATION_ROWS[key]
+                test = {r["case"]: r for r in data["table_3_2"]["rows"]}[case]
+                for side in sides:
+                    value = float(test["deflection_mm"]) * 1e-3
+                    found.append(Measured(Row(key, quantity, side, 0), value, math.nan))
+                continue
             if quantity in CRAWL_QUANTITIES:
-                rigid = data["table_5_4"]["rows"][0]
-                offset = 1 if key == "s3" else 4
+                rigid = data["table_5_4"]["rows"][TABLE_5_4_ROWS[1]]
                 net = {int(r[0]): r for r in data["table_5_8"][bridge.table_key]}[1]
                 for index, side in enumerate(SIDES):
                     value = float(rigid[offset + index])
@@ -301,9 +329,10 @@ def reduced_rows(
     The slowest record (at most :data:`CRAWL_LIMIT_MPH`) is the crawl reference. Each other
     record, at the speed its reduction used (to 0.01 mph; no two at the same whole mph),
     gives per rail the DLF, the largest wheel load of its load channel over the crawl
-    record's, and the DDF, its displacement channel's net displacement over the crawl
-    record's; the crawl record gives the rigid-body movement and the largest displacement
-    (m) where they are not zero. Only
+    record's, the DDF, its displacement channel's net displacement over the crawl
+    record's, and the ``trough``, its rigid-body movement (m) where it is not zero; the
+    crawl record gives the rigid-body movement and the largest displacement (m) where they
+    are not zero. Only
     the channels whose location starts with ``location`` are read, if it is given; a rail
     without the channel gives no row, one with two is refused."""
     if not folders:
@@ -332,7 +361,7 @@ def reduced_rows(
 
     found: list[Measured] = []
     crawl_keys = {"rbm": "rigid_body_movement_m", "peak": "maximum_m"}
-    for quantity in (q for q in CRAWL_QUANTITIES if q in quantities):
+    for quantity in (q for q in ("rbm", "peak") if q in quantities):
         for rail, side in ((1, "left"), (2, "right")):
             number = value(crawl, "displacement", rail, crawl_keys[quantity])
             if number is not None and number > 0.0:
@@ -354,8 +383,11 @@ def reduced_rows(
                     value(record, "displacement", rail, "net_displacement_m"),
                     value(crawl, "displacement", rail, "net_displacement_m"),
                 ),
+                "trough": (value(record, "displacement", rail, "rigid_body_movement_m"), 1.0),
             }
             for quantity, (measured, reference) in pairs.items():
+                if quantity == "trough" and not measured:
+                    continue  # a record without a rigid-body movement gives no row
                 if quantity in quantities and measured is not None and reference:
                     row = Row(bridge, quantity, side, mph)
                     found.append(Measured(row, measured / reference, math.nan))
@@ -384,18 +416,28 @@ def parse_speeds(
     return speeds
 
 
+#: How the bents' seats behave once the play is pressed: ``held`` keeps the play taken up
+#: until the train has gone, ``elastic`` springs back out of it
+#: (:attr:`railbridge.model.structure.Support.play_held`).
+SEAT_KINDS = ("held", "elastic")
+
+
 @dataclass(frozen=True)
 class ModelOptions:
-    """How the model is run: the variant (:data:`MODELS`), the time step (s), and the
+    """How the model is run: the variant (:data:`MODELS`), the time step (s), the
     realisation of the track irregularity that the ``irregularity`` parameter scales (an FRA
-    track class and a seed: :func:`irregularity_of`)."""
+    track class and a seed: :func:`irregularity_of`), and whether the bents' seats hold the
+    play they take up (:data:`SEAT_KINDS`)."""
 
     model: ModelKind = "pile"
     time_step: float = 1e-3
     irregularity_class: int = 6
     irregularity_seed: int = 1
+    seats: str = "held"
 
     def __post_init__(self) -> None:
+        if self.seats not in SEAT_KINDS:
+            raise InputError("seats", self.seats, " or ".join(SEAT_KINDS))
         if self.irregularity_class not in range(1, 7):
             raise InputError("irregularity_class", self.irregularity_class, "an FRA class 1-6")
         if isinstance(self.irregularity_seed, bool) or not isinstance(self.irregularity_seed, int):
@@ -472,14 +514,20 @@ class TrestleModel:
 
     def _built(self, bridge: str, values: Mapping[str, float]) -> tuple[Structure, Train]:
         structure = variants(BRIDGES[bridge].preset)[MODELS[self.options.model]]
-        return apply(structure, load_train(TRAIN), values)
+        structure, train = apply(structure, load_train(TRAIN), values)
+        held = self.options.seats == "held"
+        supports = tuple(
+            replace(s, play_held=held) if s.play > 0.0 else s for s in structure.supports
+        )
+        return replace(structure, supports=supports), train
 
     def _key(self, bridge: str, values: Mapping[str, float], what: object) -> tuple[object, ...]:
         full = defaults() | dict(values)
         return (bridge, tuple(sorted(full.items())), what, self.options)
 
     def factors(self, bridge: str, values: Mapping[str, float], speed: float) -> tuple[float, ...]:
-        """``(DDF left, DDF right, DLF left, DLF right)`` at ``speed`` mph."""
+        """``(DDF left, DDF right, DLF left, DLF right, trough left, trough right)`` at
+        ``speed`` mph (the troughs, the rigid-body movements at speed, in m)."""
         key = self._key(bridge, values, speed)
         if key not in self.cache:
             structure, train = self._built(bridge, values)
@@ -500,7 +548,8 @@ class TrestleModel:
             supports = structure.support_positions
             midspan = 0.5 * (supports[index] + supports[index + 1])
             dlf = midspan_load_factors(crossing, index)
-            self.cache[key] = (*net_ddf(crossing, midspan), *dlf)
+            ddf, troughs = net_factors(crossing, midspan)
+            self.cache[key] = (*ddf, *dlf, *troughs)
             self.runs += 1
             if self.progress is not None:
                 shown = ", ".join(f"{k} {v:.4g}" for k, v in values.items())
@@ -508,8 +557,15 @@ class TrestleModel:
         return self.cache[key]
 
     def rigid_body_movement(self, bridge: str, values: Mapping[str, float]) -> tuple[float, ...]:
-        """The crawl-speed rigid-body movement (m) per chord (:func:`rigid_body_movement`)."""
-        return self._crawl(bridge, values, "rbm", rigid_body_movement)
+        """The crawl-speed rigid-body movement (m) per chord (:func:`rigid_body_movement`):
+        the trough with held seats, the bents' settlement with elastic ones."""
+        reading = "trough" if self.options.seats == "held" else "settlement"
+        return self._crawl(
+            bridge,
+            values,
+            "rbm",
+            lambda structure, train, span: rigid_body_movement(structure, train, span, reading),
+        )
 
     def crawl_peak(self, bridge: str, values: Mapping[str, float]) -> tuple[float, ...]:
         """The crawl-speed largest midspan displacement (m) per chord (:func:`crawl_peak`)."""
@@ -535,8 +591,10 @@ class TrestleModel:
             return self.rigid_body_movement(row.bridge, values)[side]
         if row.quantity == "peak":
             return self.crawl_peak(row.bridge, values)[side]
-        ddf_dlf = self.factors(row.bridge, values, row.speed)
-        return ddf_dlf[side if row.quantity == "ddf" else 2 + side]
+        if row.quantity == "calib":
+            return self._crawl(row.bridge, values, "calib", calibration_deflection)[side]
+        factors = self.factors(row.bridge, values, row.speed)
+        return factors[{"ddf": 0, "dlf": 2, "trough": 4}[row.quantity] + side]
 
 
 def net_ddf(crossing: Crossing, midspan: float) -> tuple[float, float]:
@@ -545,36 +603,47 @@ def net_ddf(crossing: Crossing, midspan: float) -> tuple[float, float]:
     displacement, the peak less the rigid-body movement (the least value while the train
     passes over midspan, not below zero), over the same of the quasi-static history (the
     crawl limit)."""
+    return net_factors(crossing, midspan)[0]
+
+
+def net_factors(
+    crossing: Crossing, midspan: float
+) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Per chord, :func:`net_ddf` and the rigid-body movement (m) of the history at speed,
+    the measurement of Table 5.4 at that speed."""
     positions = crossing.system.wheels.positions(crossing.time, crossing.speed)
     window = passing(crossing, midspan, positions)
-    ratios = []
+    ratios, troughs = [], []
     for chord in (1, 2):
         dynamic = net_displacement(crossing.section(midspan, chord=chord), window)
         quasi = quasi_static_deflection(crossing, midspan, chord, positions)
         static = net_displacement(quasi, window)
+        troughs.append(math.nan if dynamic is None else dynamic.rigid_body_movement)
         if dynamic is None or static is None or not static.net > 0.0:
             ratios.append(math.nan)  # no passage over midspan, or a chord that carries nothing
         else:
             ratios.append(dynamic.net / static.net)
-    return ratios[0], ratios[1]
+    return (ratios[0], ratios[1]), (troughs[0], troughs[1])
 
 
-def _largest_static(
+def _static_history(
     structure: Structure,
     train: Train,
     sections: Sequence[tuple[float, float]],
     positions_count: int,
-) -> tuple[float, float]:
-    """Per chord, the largest of ``Σ w · deflection(x)`` over the ``sections`` ``(x, w)`` as
-    train 2's static wheel loads (g of the thesis) roll over both rails, sampled at
-    ``positions_count`` positions of its front from just before the structure to just past
-    it (influence lines: the quasi-static crawl)."""
+) -> tuple[Array, Array]:
+    """Per chord, ``Σ w · deflection(x)`` over the ``sections`` ``(x, w)`` as train 2's
+    static wheel loads (g of the thesis) roll over both rails, at ``positions_count``
+    positions of its front from just before the structure to just past it (the quasi-static
+    crawl): ``(positions, 2)``, and the wheels' positions ``(positions, wheels)``. With play
+    the static state is solved at every position, in order (held seats keep what the train
+    has pressed), else it is a sum of influence lines."""
     system = build_structure(structure)
     wheels = wheel_table(train)
     loads = np.asarray(wheels.static_loads(THESIS_GRAVITY))
     fronts = np.linspace(-1.0, structure.length + train.length + 1.0, positions_count)
+    positions = fronts[:, None] - wheels.distance[None, :]
     if system.seats.count:  # play: the static state at every position, not influence lines
-        positions = fronts[:, None] - wheels.distance[None, :]
         # as the influence lines below: only the wheels on the structure load it (with a
         # track, those on the approaches are left out here too)
         off = (positions < 0.0) | (positions > structure.length)
@@ -586,21 +655,21 @@ def _largest_static(
             [(section, "deflection", chord) for chord in (1, 2) for section, _ in sections],
         ).reshape(fronts.size, 2, len(sections))
         weights = np.array([weight for _, weight in sections])
-        return float(np.max(values[:, 0] @ weights)), float(np.max(values[:, 1] @ weights))
+        return np.stack([values[:, 0] @ weights, values[:, 1] @ weights], axis=1), positions
     result = []
     for chord in (1, 2):
         total = np.zeros(fronts.size)
         for rail in (1, 2):
             chosen = wheels.rail == rail
-            positions = fronts[:, None] - wheels.distance[chosen][None, :]
-            inside = (positions >= 0.0) & (positions <= structure.length)
-            clipped = np.clip(positions.ravel(), 0.0, structure.length)
+            on_rail = positions[:, chosen]
+            inside = (on_rail >= 0.0) & (on_rail <= structure.length)
+            clipped = np.clip(on_rail.ravel(), 0.0, structure.length)
             for section, weight in sections:
                 line = influence_line(system, section, "deflection", clipped, rail, chord)
-                line = np.where(inside.ravel(), line, 0.0).reshape(positions.shape)
+                line = np.where(inside.ravel(), line, 0.0).reshape(on_rail.shape)
                 total += weight * np.sum(line * loads[chosen][None, :], axis=1)
-        result.append(float(np.max(total)))
-    return result[0], result[1]
+        result.append(total)
+    return np.stack(result, axis=1), positions
 
 
 #: A chainage (m) beyond every track: a wheel put there loads nothing.
@@ -614,15 +683,62 @@ def crawl_peak(structure: Structure, train: Train, span: int) -> tuple[float, fl
     displacement plus Table 5.4's rigid-body movement, as Table 5.6 adds them)."""
     supports = structure.support_positions
     midspan = 0.5 * (supports[span] + supports[span + 1])
-    return _largest_static(structure, train, [(midspan, 1.0)], 2401)
+    history, _ = _static_history(structure, train, [(midspan, 1.0)], 2401)
+    return float(np.max(history[:, 0])), float(np.max(history[:, 1]))
 
 
-def rigid_body_movement(structure: Structure, train: Train, span: int) -> tuple[float, float]:
-    """The largest quasi-static mean settlement of the two supports of ``span`` (0-based) per
-    chord, as train 2's static wheel loads (g of the thesis) roll over both rails: what the
-    LVDTs at midspan read as rigid-body movement at crawl speed (Table 5.4)."""
-    ends = structure.support_positions[span : span + 2]
-    return _largest_static(structure, train, [(end, 0.5) for end in ends], 1201)
+#: The calibration tests' load per rail (N): the heaviest wheel of the test trains, 31.73
+#: kips (Section 3.6.1, Table 3.2).
+CALIBRATION_LOAD = 31.73 * KIP
+
+
+def calibration_deflection(structure: Structure, train: Train, span: int) -> tuple[float, float]:
+    """The calibration test of Section 3.5.1 per chord: the midspan deflection of ``span``
+    (0-based) under :data:`CALIBRATION_LOAD` at midspan on each rail, jacked against the
+    body of a car standing centred over the span (``train`` is not used: the jacks' load is
+    the test's). The car's own weight has pressed the bents' play before the jacks load
+    them, and the measured load-displacement curves of the spans are "fairly linear"
+    (Section 3.6.1), so the jacks' load acts on the bents' whole stiffness: the structure
+    without play."""
+    del train
+    engaged = replace(structure, supports=tuple(replace(s, play=0.0) for s in structure.supports))
+    supports = structure.support_positions
+    midspan = 0.5 * (supports[span] + supports[span + 1])
+    value = static_sections(
+        build_structure(engaged),
+        [[midspan, midspan]],
+        [1, 2],
+        [CALIBRATION_LOAD, CALIBRATION_LOAD],
+        [(midspan, "deflection", 1), (midspan, "deflection", 2)],
+    )
+    return float(value[0, 0]), float(value[0, 1])
+
+
+def rigid_body_movement(
+    structure: Structure, train: Train, span: int, reading: str = "settlement"
+) -> tuple[float, float]:
+    """What the LVDTs at midspan of ``span`` (0-based) read as rigid-body movement at crawl
+    speed (Table 5.4), per chord, as train 2's static wheel loads (g of the thesis) roll over
+    both rails.
+
+    ``reading`` ``"trough"`` is what the measurement is: the least quasi-static midspan
+    displacement while the train passes over midspan, not below zero
+    (:func:`railbridge.results.factors.net_displacement`); a model whose seats hold their
+    play (:attr:`railbridge.model.structure.Support.play_held`) has one. An elastic model
+    springs back between axles and has none, so ``"settlement"`` takes the largest
+    quasi-static mean settlement of the span's two supports instead."""
+    supports = structure.support_positions
+    if reading == "trough":
+        midspan = 0.5 * (supports[span] + supports[span + 1])
+        history, positions = _static_history(structure, train, [(midspan, 1.0)], 2401)
+        window = (positions.max(axis=1) >= midspan) & (positions.min(axis=1) <= midspan)
+        return (
+            max(0.0, float(np.min(history[window, 0]))),
+            max(0.0, float(np.min(history[window, 1]))),
+        )
+    ends = supports[span : span + 2]
+    history, _ = _static_history(structure, train, [(end, 0.5) for end in ends], 1201)
+    return float(np.max(history[:, 0])), float(np.max(history[:, 1]))
 
 
 @dataclass(frozen=True)
@@ -739,6 +855,9 @@ def fit(
     x0 = np.array([start[n] for n in names], dtype=float)
     measured = np.array([d.measured for d in data])
     rows = tuple(d.row for d in data)
+    for d in data:  # the residuals are relative to the measured values
+        if not (math.isfinite(d.measured) and d.measured != 0.0):
+            raise InputError(d.row.label(), d.measured, "a finite, nonzero measured value")
     scale = np.maximum(np.abs(x0), 0.05 * (high - low))
 
     def values_of(x: Array) -> dict[str, float]:
@@ -1046,13 +1165,22 @@ def calibrate(
 
 #: The quantities the validation protocol fits.
 PROTOCOL_QUANTITIES = QUANTITIES
-#: In protocol (b), the parameters that S2's own crawl-speed measurements (its rigid-body
-#: movement and its largest displacement, what was measured on S2 besides its geometry and
-#: damping) set again after the fit on S3: the bents and the chords' stiffness. The others
-#: (damping as a scale on S2's measured ratio, the joints' fixity, the bents' play) are
-#: carried over from S3.
-TRANSFER_REFIT = {"bent_stiffness": "rbm", "chord_ei": "peak"}
-"""Each with the crawl row that measures it: it is refitted only when that row is fitted."""
+#: In protocol (b), the parameters that S2's own measurements of its calibration stiffness
+#: (Table 3.2), its rigid-body movement (Table 5.4, at crawl and at speed) and its largest
+#: crawl displacement (what was measured on S2 besides its geometry and damping) set again
+#: after the fit on S3: the bents' stiffness and play and the chords' stiffness. The others
+#: (damping as a scale on S2's measured ratio, the joints' fixity) are carried over from S3.
+TRANSFER_REFIT = {"bent_stiffness": "rbm", "chord_ei": "peak", "bent_play": "trough"}
+"""Each with the row of S2's own that measures it: it is refitted only when that row is
+fitted (the play by the rigid-body movement at speed, Table 5.4)."""
+
+
+#: Where the protocol's fits start ``bent_play`` (mm) with held seats, the rest at the
+#: presets: from no play a held model's trough is an uplift, which the reduction does not
+#: let below zero, so the rigid-body movement rows do not depend on the play there and the
+#: descent would have no gradient to follow. 1 mm is within the measured movements (Table
+#: 5.4: 0.45-2.50 mm).
+PROTOCOL_START = {"bent_play": 1.0}
 
 
 def validation_protocol(
@@ -1074,11 +1202,19 @@ def validation_protocol(
 
     The crawl rows (``rbm``, Table 5.4; ``peak``, Tables 5.8 + 5.4), when among
     ``quantities``, are always in the fit: they are static measurements, not predictions of
-    speed. (b) is two fits: S3's, then :data:`TRANSFER_REFIT` fitted again to S2's crawl
-    rows alone, S3's other values kept; S2 is predicted with the second."""
+    speed. The ``trough`` rows (Table 5.4 at speed) are fitted at the fitted speeds and never
+    predicted. (b) is two fits: S3's, then :data:`TRANSFER_REFIT` fitted again to S2's
+    static rows (its calibration test, crawl rigid-body movement and crawl peaks) and its
+    rigid-body movements at every speed alone, S3's other values kept; S2 is predicted with
+    the second.
+
+    Each fit starts from ``start`` over :data:`PROTOCOL_START` over the presets; *before* is
+    the model at ``start`` over the presets."""
     dynamic = [q for q in quantities if q not in CRAWL_QUANTITIES]
     static = [q for q in quantities if q in CRAWL_QUANTITIES]
     results = []
+    before = dict(start or {})
+    start = (PROTOCOL_START if model.options.seats == "held" else {}) | before
 
     def run(
         label: str,
@@ -1103,6 +1239,7 @@ def validation_protocol(
                 bounds,
                 label,
                 max_evaluations,
+                before=before,
                 screen=screen,
             )
         )
@@ -1118,7 +1255,10 @@ def validation_protocol(
                     (50,),
                 )
         elif case == "b":
-            own = [n for n, row in TRANSFER_REFIT.items() if n in names and row in static]
+            own = [n for n, row in TRANSFER_REFIT.items() if n in names and row in quantities]
+            own_rows = measured_rows(("s2",), static) + measured_rows(
+                ("s2",), [q for q in dynamic if q == "trough"], SPEEDS
+            )
             predict_rows = measured_rows(("s2",), ("dlf", "ddf"), SPEEDS)
             if progress is not None:
                 progress("protocol (b) fit S3")
@@ -1131,24 +1271,26 @@ def validation_protocol(
                 bounds,
                 "(b) fit S3 10, 30, 50 mph" + ("" if own else "; predict S2"),
                 max_evaluations,
+                before=before,
                 screen=screen,
             )
             results.append(first)
             if own:
                 if progress is not None:
-                    progress("protocol (b), S2's crawl rows")
+                    progress("protocol (b), S2's static rows and rigid-body movement")
                 transferred = defaults() | dict(start or {}) | first.fitted.parameters
                 results.append(
                     calibrate(
                         model,
                         own,
-                        measured_rows(("s2",), static),
+                        own_rows,
                         predict_rows,
                         transferred,
                         bounds,
-                        f"(b) predict S2: S3's fit, {' and '.join(own)} from S2's crawl rows",
+                        f"(b) predict S2: S3's fit, {', '.join(own)} from S2's calibration "
+                        "test, rigid-body movement and crawl rows",
                         max_evaluations,
-                        before=dict(start or {}),
+                        before=before,
                         screen=screen,
                         prediction_errors=False,
                     )

@@ -147,12 +147,16 @@ PARAMETERS: dict[str, Parameter] = {
 }
 
 
-#: The quantities measured at crawl speed only (1 mph), in metres: the rigid-body movement
-#: (Table 5.4) and the largest midspan displacement, the net displacement plus the rigid-body
-#: movement (Tables 5.8 and 5.4, added as Table 5.6 adds them).
-CRAWL_QUANTITIES = ("rbm", "peak")
-#: Every quantity that can be fitted: the DLF (Table 5.7A), the DDF (5.8A) and the crawl ones.
-QUANTITIES = ("dlf", "ddf", *CRAWL_QUANTITIES)
+#: The static quantities, in metres, not functions of the train's speed: the calibration
+#: test's midspan displacement under 31.73 kips per rail (``calib``, Table 3.2), and at
+#: crawl speed (1 mph) the rigid-body movement (Table 5.4) and the largest midspan
+#: displacement, the net displacement plus the rigid-body movement (Tables 5.8 and 5.4,
+#: added as Table 5.6 adds them).
+CRAWL_QUANTITIES = ("calib", "rbm", "peak")
+#: Every quantity that can be fitted: the DLF (Table 5.7A), the DDF (5.8A), the rigid-body
+#: movement at speed (``trough``, Table 5.4: the least midspan displacement while the train
+#: passes, in metres) and the static ones.
+QUANTITIES = ("dlf", "ddf", "trough", *CRAWL_QUANTITIES)
 
 #: The parameters the validation protocol fits by default.
 PROTOCOL_PARAMETERS = ("bent_stiffness", "bent_play", "damping", "chord_ei", "fixity")
