@@ -301,3 +301,18 @@ def test_a_fit_to_reduced_records_predicts_a_recorded_speed(
     assert predicted["S2 DDF right 30 mph"]["measured"] == pytest.approx(4.16 / 4.0, rel=1e-12)
     assert predicted["S2 DLF left 30 mph"]["measured"] == pytest.approx(1.06, rel=1e-12)
     assert predicted["S2 DDF right 30 mph"]["thesis"] is None
+
+
+def test_records_have_no_calibration_test(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A record holds no calibration test (Table 3.2 is the thesis's bridges' own): asking
+    for ``calib`` with ``--records`` is refused in one line naming ``--quantities``."""
+    crawl = _reduced(tmp_path / "c", 1.0, [100.0, 110.0], [90.0, 95.0], (4e-3, 5e-3), (1e-3, 2e-3))
+    run = _reduced(tmp_path / "r", 30.0, [120.0, 132.0], [99.0, 98.0], (5e-3, 6e-3))
+    code = main(
+        ["field", "calibrate", "--bridge", "s2", "--fit", "damping", "--records", crawl, run,
+         "--on", "30 mph", "--quantities", "ddf,calib"]
+    )  # fmt: skip
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "--quantities" in err[0] and "calib" in err[0]

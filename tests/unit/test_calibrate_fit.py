@@ -519,3 +519,34 @@ def test_crawl_rows_are_continuous_as_the_play_vanishes(kind: str) -> None:
         rtol=1e-6,
         atol=1e-9,
     )
+
+
+def test_the_protocol_starts_the_play_only_where_it_fits_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """``PROTOCOL_START`` moves the start of the fitted play off 0 (held troughs have no
+    gradient there); it must not set the play of a protocol that does not fit it, nor the
+    *before* values, which stay the presets (and the user's ``--start``)."""
+    from railbridge.studies import calibrate as module
+
+    seen: list[tuple[tuple[str, ...], dict[str, float], dict[str, float]]] = []
+
+    def record(model, names, fit_rows, predict_rows, start, bounds, name, most, **options):  # type: ignore[no-untyped-def]
+        seen.append((tuple(names), dict(start or {}), dict(options.get("before") or {})))
+        return None
+
+    monkeypatch.setattr(module, "calibrate", record)
+    model = module.TrestleModel(module.ModelOptions(seats="held"))
+    module.validation_protocol(model, ("damping", "bent_play"), cases=("a",), start={"fixity": 0.5})
+    module.validation_protocol(model, ("damping",), cases=("a",))
+    elastic = module.TrestleModel(module.ModelOptions(seats="elastic"))
+    module.validation_protocol(elastic, ("damping", "bent_play"), cases=("a",))
+    assert [s for _, s, _ in seen] == [
+        {"bent_play": 1.0, "fixity": 0.5},
+        {"bent_play": 1.0, "fixity": 0.5},
+        {},
+        {},
+        {},
+        {},
+    ]
+    assert [b for _, _, b in seen][:2] == [{"fixity": 0.5}, {"fixity": 0.5}]

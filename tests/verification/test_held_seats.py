@@ -38,6 +38,7 @@ from tests.verification.test_support_play import (
     K,
     L,
     beam,
+    example_with_play,
     relative_difference,
     settlement,
     trestle_with_play,
@@ -217,3 +218,40 @@ def test_a_held_crawl_tends_to_its_static_path() -> None:
     assert static is not None and moving is not None
     assert static.rigid_body_movement > 1.0e-3  # the span stays down between the cars
     assert moving.rigid_body_movement == pytest.approx(static.rigid_body_movement, abs=0.116e-3)
+
+
+def test_fast_equals_reference_from_a_static_start_over_held_bents() -> None:
+    """The four-span example trestle with its approach track and 1 mm of held play at its
+    bents, the train starting on the approach in static equilibrium: the static start's
+    second state (its difference quotient is the initial velocity) starts from the play the
+    first pressed, and both solvers carry it on from there. Test train 2 at 30 mph; the
+    bound of ``test_support_play``."""
+    base = example_with_play(1e-3)
+    structure = replace(
+        base.structure,
+        supports=tuple(replace(s, play_held=s.play > 0.0) for s in base.structure.supports),
+    )
+    scenario = replace(base, structure=structure, speed=30 * MPH)
+    assert scenario.initial == "static"
+    fast = simulate_crossing(scenario)
+    reference = simulate_crossing(scenario, solver="reference")
+    assert fast.system.structure.seats.any_held
+    assert (
+        relative_difference(fast.histories.displacement, reference.histories.displacement) <= 1e-6
+    )
+    assert relative_difference(fast.contact_force(), reference.contact_force()) <= 1e-6
+
+
+def test_a_memory_of_the_wrong_size_is_refused() -> None:
+    """The compiled laws do not check bounds: a memory sized for the wedges alone would read
+    past its end at the first seat. ``element_forces`` says so instead."""
+    from railbridge.solve.coupled_nonlinear import element_forces
+    from railbridge.solve.crossing import coupled_system
+
+    scenario = CrossingScenario(
+        held_trestle(1.0), load_train(TRAIN), 20 * MPH, time_step=2e-3, gravity=THESIS_GRAVITY
+    )
+    system = coupled_system(scenario)
+    m = system.element_count
+    with pytest.raises(ValueError, match="memory"):
+        element_forces(system, np.zeros(m), np.zeros(m), 0.0, np.zeros(0))

@@ -43,11 +43,10 @@ def register(actions: Any) -> None:
     )
     calibrate.add_argument(
         "--quantities",
-        default="dlf,ddf,trough,calib,rbm,peak",
         help="measured quantities fitted: dlf (Table 5.7A), ddf (5.8A), trough (rigid-body "
         "movement at speed, 5.4), calib (calibration test's midspan displacement, 3.2), rbm "
         "(crawl rigid-body movement, 5.4), peak (crawl largest displacement, 5.8 + 5.4) "
-        "(default %(default)s)",
+        "(default: all of them; with --records all but calib)",
     )
     calibrate.add_argument(
         "--measured",
@@ -267,9 +266,17 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         raise InputError("--max-evaluations", arguments.max_evaluations, "a positive integer")
     if arguments.screen < 0:
         raise InputError("--screen", arguments.screen, "a whole number of points, 0 or more")
-    quantities = [q.strip() for q in arguments.quantities.split(",") if q.strip()]
+    records = arguments.records is not None
+    text = arguments.quantities
+    if text is None:  # all of them; a record holds no calibration test
+        text = ",".join(q for q in QUANTITIES if not (records and q == "calib"))
+    quantities = [q.strip() for q in text.split(",") if q.strip()]
     if not quantities or any(q not in QUANTITIES for q in quantities):
-        raise InputError("--quantities", arguments.quantities, f"a list of {', '.join(QUANTITIES)}")
+        raise InputError("--quantities", text, f"a list of {', '.join(QUANTITIES)}")
+    if records and "calib" in quantities:
+        raise InputError(
+            "--quantities", text, "quantities a record holds (calib is Table 3.2's, not a record's)"
+        )
     names = list(arguments.fit)
     check_parameters(names, arguments.model)
     starts = {k: _number(f"--start {k}", v) for k, v in _pairs("--start", arguments.start).items()}

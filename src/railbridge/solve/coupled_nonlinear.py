@@ -156,6 +156,8 @@ def element_forces(
     m = system.element_count
     if np.size(stroke) != m or np.size(rate) != m:
         raise ValueError(f"{np.size(stroke)} strokes and {np.size(rate)} rates for {m} elements")
+    if np.size(slip) != system.memory_count:
+        raise ValueError(f"a memory of {np.size(slip)} for {system.memory_count} elements")
     force = np.zeros(m)
     tangent = np.zeros(m)
     after = np.zeros(system.memory_count)
@@ -173,7 +175,11 @@ def element_forces(
 
 
 def static_state(
-    system: CoupledSystem, table: Excitation, row: int, start: Array | None = None
+    system: CoupledSystem,
+    table: Excitation,
+    row: int,
+    start: Array | None = None,
+    taken: Array | None = None,
 ) -> Array:
     """The static solution ``K₀ z + G φ(Gᵀ z - r) = Σ P N`` at one tabulated step (the
     wedges carry no friction in a static state; the supports' play is taken up as far as
@@ -184,7 +190,8 @@ def static_state(
     line search on the residual: on an irregular rail some wheels may carry no load, where
     the law's tangent is 0; a wheel off the rail keeps a stiffness of :data:`REGULAR` times
     its linearised contact in the tangent (not in the residual), so that the iteration has
-    a direction while the rest of its vehicle holds it up."""
+    a direction while the rest of its vehicle holds it up. ``taken``: the play each support
+    has taken up before this state (none: the load's first state)."""
     linear = linear_part(system)
     g = directions(system, table.index[row], table.weight[row])
     r, _ = irregularity_of(system, table, row)
@@ -200,7 +207,7 @@ def static_state(
             stiffness.tocsc(), wheel_load(system, table, row, static=True)
         )
     z = np.asarray(start, dtype=np.float64).copy()
-    none = np.zeros(seats)  # nothing taken up yet: the load's first state
+    none = np.zeros(seats) if taken is None else np.asarray(taken, dtype=np.float64)
     friction_free = system_without_wedges(system)
     floor = np.r_[
         REGULAR * system.wheels.contact_stiffness[system.wheels.dof >= 0], np.zeros(seats)
@@ -262,7 +269,10 @@ def static_start_nonlinear(
     the static states at ``t = 0`` and ``t = Δt`` and their difference quotient."""
     table = tabulate(system, speed, time_step, 0, 2)
     z0 = static_state(system, table, 0)
-    z1 = static_state(system, table, 1, z0)
+    seats = system.structure.seats
+    g = directions(system, table.index[0], table.weight[0])
+    taken = seats.taken_after((g.T @ z0)[system.element_count - seats.count :])
+    z1 = static_state(system, table, 1, z0, taken)
     return z0, np.asarray((z1 - z0) / time_step, dtype=np.float64)
 
 

@@ -1208,13 +1208,15 @@ def validation_protocol(
     rigid-body movements at every speed alone, S3's other values kept; S2 is predicted with
     the second.
 
-    Each fit starts from ``start`` over :data:`PROTOCOL_START` over the presets; *before* is
-    the model at ``start`` over the presets."""
+    Each fit starts from ``start`` over :data:`PROTOCOL_START` (with held seats, for the
+    parameters fitted) over the presets; *before* is the model at ``start`` over the
+    presets."""
     dynamic = [q for q in quantities if q not in CRAWL_QUANTITIES]
     static = [q for q in quantities if q in CRAWL_QUANTITIES]
     results = []
     before = dict(start or {})
-    start = (PROTOCOL_START if model.options.seats == "held" else {}) | before
+    held = model.options.seats == "held"
+    start = {k: v for k, v in PROTOCOL_START.items() if held and k in names} | before
 
     def run(
         label: str,
