@@ -181,6 +181,7 @@ def test_static_start_on_random_track_carries_the_train() -> None:
     from railbridge.solve.coupled_nonlinear import (
         directions,
         element_forces,
+        initial_memory,
         irregularity_of,
         static_start_nonlinear,
     )
@@ -198,7 +199,10 @@ def test_static_start_on_random_track_carries_the_train() -> None:
     table = tabulate(system, scenario.speed, scenario.time_step, 0, 1)
     g = directions(system, table.index[0], table.weight[0])
     r, _ = irregularity_of(system, table, 0)
-    state = element_forces(system, g.T @ z0 - r, np.zeros(r.size), 0.0, np.zeros(0))
+    strokes = g.T @ z0
+    state = element_forces(
+        system, strokes - r, np.zeros(r.size), 0.0, initial_memory(system, strokes)
+    )
     on = system.wheels.dof >= 0
     weight = float(np.sum(system.wheels.static_load))
     carried = float(

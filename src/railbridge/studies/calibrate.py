@@ -1289,8 +1289,8 @@ def validation_protocol(
                         predict_rows,
                         transferred,
                         bounds,
-                        f"(b) predict S2: S3's fit, {', '.join(own)} from S2's calibration "
-                        "test, rigid-body movement and crawl rows",
+                        f"(b) predict S2: S3's fit, {', '.join(own)} from S2's own static "
+                        "rows and troughs",
                         max_evaluations,
                         before=before,
                         screen=screen,
