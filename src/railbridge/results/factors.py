@@ -20,7 +20,7 @@ largest load it carries (:meth:`~railbridge.results.crossing.Crossing.section_hi
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -222,7 +222,20 @@ def quasi_static_deflection(
     every time) and ``grid`` (where the line is tabulated) reuse what the caller has. A
     structure whose supports have play has no influence line: its static state under the
     wheels at every time is solved instead
-    (:func:`railbridge.assembly.structure.static_sections`)."""
+    (:func:`railbridge.assembly.structure.static_sections`; with held seats, in order, the
+    train's static path from rest)."""
+    return quasi_static_deflections(crossing, position, (chord,), positions, grid)[:, 0]
+
+
+def quasi_static_deflections(
+    crossing: Crossing,
+    position: float,
+    chords: Sequence[int] = (1, 2),
+    positions: Array | None = None,
+    grid: Array | None = None,
+) -> Array:
+    """:func:`quasi_static_deflection` of each of ``chords``, ``(times, chords)``: with play
+    one static solution at each time gives them all."""
     system = crossing.system
     wheels = system.wheels
     if positions is None:
@@ -233,19 +246,20 @@ def quasi_static_deflection(
             positions,
             wheels.rail,
             wheels.static_load,
-            [(position, "deflection", chord)],
-        )[:, 0]
+            [(position, "deflection", chord) for chord in chords],
+        )
     if grid is None:
         grid = _grid(crossing)
-    quasi = np.zeros(crossing.time.size)
-    for rail in (1, 2):
-        line = influence_line(system.structure, position, "deflection", grid, rail, chord)
-        chosen = wheels.rail == rail
-        quasi += np.sum(
-            np.interp(positions[:, chosen], grid, line, left=0.0, right=0.0)
-            * wheels.static_load[chosen],
-            axis=1,
-        )
+    quasi = np.zeros((crossing.time.size, len(chords)))
+    for column, chord in enumerate(chords):
+        for rail in (1, 2):
+            line = influence_line(system.structure, position, "deflection", grid, rail, chord)
+            chosen = wheels.rail == rail
+            quasi[:, column] += np.sum(
+                np.interp(positions[:, chosen], grid, line, left=0.0, right=0.0)
+                * wheels.static_load[chosen],
+                axis=1,
+            )
     return quasi
 
 

@@ -68,7 +68,7 @@ from railbridge.results.factors import (
     midspan_load_factors,
     net_displacement,
     passing,
-    quasi_static_deflection,
+    quasi_static_deflections,
 )
 from railbridge.solve.crossing import simulate_crossing
 from railbridge.solve.legacy import LISTING_INITIAL_PITCH
@@ -614,10 +614,10 @@ def net_factors(
     positions = crossing.system.wheels.positions(crossing.time, crossing.speed)
     window = passing(crossing, midspan, positions)
     ratios, troughs = [], []
+    quasi = quasi_static_deflections(crossing, midspan, (1, 2), positions)
     for chord in (1, 2):
         dynamic = net_displacement(crossing.section(midspan, chord=chord), window)
-        quasi = quasi_static_deflection(crossing, midspan, chord, positions)
-        static = net_displacement(quasi, window)
+        static = net_displacement(quasi[:, chord - 1], window)
         troughs.append(math.nan if dynamic is None else dynamic.rigid_body_movement)
         if dynamic is None or static is None or not static.net > 0.0:
             ratios.append(math.nan)  # no passage over midspan, or a chord that carries nothing
