@@ -26,6 +26,7 @@ from railbridge.model.crossing import CrossingScenario
 from railbridge.model.structure import Rail, Track
 from railbridge.model.train import Train
 from railbridge.presets.structures import structure_table
+from railbridge.results.crossing import Crossing
 from railbridge.solve.coupled_fast import integrate_fast
 from railbridge.solve.coupled_loop import integrate
 from railbridge.solve.crossing import coupled_system, simulate_crossing
@@ -49,6 +50,16 @@ def trestle(spans: int, approach: float) -> CrossingScenario:
     )
     train = Train("10 x 286k", tuple(freight_car() for _ in range(10)), (1.5,) * 9)
     return CrossingScenario(replace(structure, track=track), train, 40 * MPH, time_step=1e-3)
+
+
+def whole_runs(scenario: CrossingScenario, repeats: int) -> tuple[list[float], Crossing]:
+    """The sorted wall times (s) of ``repeats`` whole fast runs of ``scenario``, and the last."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        crossing = simulate_crossing(scenario)
+        times.append(time.perf_counter() - start)
+    return sorted(times), crossing
 
 
 def with_play(scenario: CrossingScenario, play: float, held: bool = False) -> CrossingScenario:
@@ -111,34 +122,17 @@ def main(argv: list[str] | None = None) -> int:
         f"the track): {ref_step / fast_step:.1f}"
     )
     # the same trestle with 1 mm of play at every bent: its supports become force elements of
-    # a Newton iteration in each step (docs/structures.md, "Play at the supports")
-    played = with_play(scenario, 1e-3)
+    # a Newton iteration in each step (docs/structures.md, "Play at the supports"), and the
+    # same with the seats held where the load pressed them ("Held seats")
     simulate_crossing(with_play(trestle(1, 20.0), 1e-3))  # compile the nonlinear kernel
-    nonlinear = []
-    for _ in range(1 if quick else 3):
-        start = time.perf_counter()
-        crossing = simulate_crossing(played)
-        nonlinear.append(time.perf_counter() - start)
-    nonlinear.sort()
-    print(
-        f"  with 1 mm of play at the bents ({crossing.system.structure.seats.count} support "
-        f"elements): fast, whole runs {', '.join(f'{t:.2f}' for t in nonlinear)} s, "
-        f"{crossing.histories.iterations / total:.2f} Newton iterations a step; ratio to "
-        f"the linear bents' run: {nonlinear[len(nonlinear) // 2] / wholes[len(wholes) // 2]:.2f}"
-    )
-    # and with the seats held where the load pressed them (docs/structures.md, "Held seats")
-    held = with_play(scenario, 1e-3, held=True)
-    kept = []
-    for _ in range(1 if quick else 3):
-        start = time.perf_counter()
-        crossing = simulate_crossing(held)
-        kept.append(time.perf_counter() - start)
-    kept.sort()
-    print(
-        f"  the same play, held: fast, whole runs {', '.join(f'{t:.2f}' for t in kept)} s, "
-        f"{crossing.histories.iterations / total:.2f} Newton iterations a step; ratio to "
-        f"the linear bents' run: {kept[len(kept) // 2] / wholes[len(wholes) // 2]:.2f}"
-    )
+    for label, held in (("with 1 mm of play at the bents", False), ("the same play, held", True)):
+        runs, crossing = whole_runs(with_play(scenario, 1e-3, held=held), 1 if quick else 3)
+        print(
+            f"  {label} ({crossing.system.structure.seats.count} support elements): fast, "
+            f"whole runs {', '.join(f'{t:.2f}' for t in runs)} s, "
+            f"{crossing.histories.iterations / total:.2f} Newton iterations a step; ratio to "
+            f"the linear bents' run: {runs[len(runs) // 2] / wholes[len(wholes) // 2]:.2f}"
+        )
     print("fast solver per step against spans (20 m approaches):")
     for spans in (1, 5, 10) if quick else (1, 5, 10, 20, 40):
         case = trestle(spans, 20.0)

@@ -33,6 +33,7 @@ from tests.verification.test_support_play import (
     EI,
     EXACT,
     PLAY,
+    PLAY_FILE,
     RATIO,
     SPRING,
     K,
@@ -138,21 +139,7 @@ def test_bad_play_held_is_refused() -> None:
 
 
 def test_structure_file_reads_play_held() -> None:
-    table = tomllib.loads(
-        """
-        spans = ["4 m"]
-        chord_spacing = "2 m"
-        rail_offsets = ["0 m", "2 m"]
-        [chord]
-        flexural_rigidity = "2e7 N*m^2"
-        mass_per_length = "600 kg/m"
-        [bents]
-        kind = "pile-bent"
-        stiffness = "1e8 N/m"
-        play = "1.5 mm"
-        play_held = true
-        """
-    )
+    table = tomllib.loads(PLAY_FILE + "play_held = true\n")
     assert structure_from_table(table).supports[0].play_held is True
     table["bents"]["play_held"] = "true"
     with pytest.raises(InputError, match=r"bents\.play_held"):

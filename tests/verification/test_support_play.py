@@ -143,22 +143,23 @@ def test_bad_play_is_refused(field: str, kwargs: dict[str, object]) -> None:
         Support(**kwargs)  # type: ignore[arg-type]
 
 
+#: A one-span structure file whose bents have play (the tests of its keys add to it).
+PLAY_FILE = """
+spans = ["4 m"]
+chord_spacing = "2 m"
+rail_offsets = ["0 m", "2 m"]
+[chord]
+flexural_rigidity = "2e7 N*m^2"
+mass_per_length = "600 kg/m"
+[bents]
+kind = "pile-bent"
+stiffness = "1e8 N/m"
+play = "1.5 mm"
+"""
+
+
 def test_structure_file_reads_play() -> None:
-    table = tomllib.loads(
-        """
-        spans = ["4 m"]
-        chord_spacing = "2 m"
-        rail_offsets = ["0 m", "2 m"]
-        [chord]
-        flexural_rigidity = "2e7 N*m^2"
-        mass_per_length = "600 kg/m"
-        [bents]
-        kind = "pile-bent"
-        stiffness = "1e8 N/m"
-        play = "1.5 mm"
-        play_stiffness_ratio = 0.1
-        """
-    )
+    table = tomllib.loads(PLAY_FILE + "play_stiffness_ratio = 0.1\n")
     structure = structure_from_table(table)
     assert structure.supports[0].play == pytest.approx(1.5e-3)
     assert structure.supports[0].play_stiffness_ratio == 0.1

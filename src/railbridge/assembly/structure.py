@@ -37,6 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from railbridge.assembly import beam
 from railbridge.assembly.dofs import DofMap
+from railbridge.assembly.laws import seat
 from railbridge.errors import InputError, SimulationError
 from railbridge.model.structure import Structure
 
@@ -972,48 +973,43 @@ def _held_path(
     most: int,
 ) -> tuple[Array, bool]:  # pragma: no cover - compiled
     """:func:`seat_forces` along a path of states: Newton's method on each state's
-    piecewise-linear law from the play taken up before it, which it then updates."""
+    piecewise-linear law (:func:`railbridge.assembly.laws.seat`) from the play taken up
+    before it, which it then updates."""
     states, count = free.shape
     phi = np.zeros((states, count))
     taken = np.zeros(count)
-    y = np.zeros(count)
-    piece = np.zeros(count, dtype=np.int64)
+    force = np.zeros(count)
+    slope = np.zeros(count)
+    before = np.zeros(count)
     eye = np.eye(count)
+    y = np.zeros(count)
     for t in range(states):
         for i in range(count):
             y[i] = free[t, i]
         settled = False
         for _ in range(most):
-            force = np.zeros(count)
-            slope = np.zeros(count)
             for i in range(count):
-                piece[i] = (1 if y[i] > play[i] else 0) - (1 if y[i] < taken[i] else 0)
-                if piece[i] == 1:
-                    force[i] = stiffness[i] * (y[i] - play[i])
-                elif piece[i] == -1:
-                    force[i] = stiffness[i] * (y[i] - taken[i])
-                slope[i] = stiffness[i] if piece[i] != 0 else 0.0
+                force[i], slope[i], _ = seat(stiffness[i], play[i], held[i], y[i], taken[i])
+                before[i] = y[i]
             residual = y - free[t] + flexibility @ force
-            jacobian = eye + flexibility * slope[np.newaxis, :]
-            y = y - np.linalg.solve(jacobian, residual)
-            same = True
-            for i in range(count):
-                now = (1 if y[i] > play[i] else 0) - (1 if y[i] < taken[i] else 0)
-                if now != piece[i]:
-                    same = False
-            if same:  # the law is linear on each piece
-                settled = True
+            y = y - np.linalg.solve(eye + flexibility * slope[np.newaxis, :], residual)
+            settled = True
+            for i in range(count):  # the law is linear on each piece: done once none changes
+                if _piece(y[i], play[i], taken[i]) != _piece(before[i], play[i], taken[i]):
+                    settled = False
+            if settled:
                 break
         if not settled:
             return phi, False
         for i in range(count):
-            if y[i] > play[i]:
-                phi[t, i] = stiffness[i] * (y[i] - play[i])
-            elif y[i] < taken[i]:
-                phi[t, i] = stiffness[i] * (y[i] - taken[i])
-            if held[i]:
-                taken[i] = max(taken[i], min(y[i], play[i]))
+            phi[t, i], _, taken[i] = seat(stiffness[i], play[i], held[i], y[i], taken[i])
     return phi, True
+
+
+@njit(cache=True)
+def _piece(stroke: float, play: float, taken: float) -> int:  # pragma: no cover - compiled
+    """Which linear piece of the law a stroke is on (:meth:`Seats.piece`)."""
+    return (1 if stroke > play else 0) - (1 if stroke < taken else 0)
 
 
 def support_reactions(
