@@ -29,6 +29,9 @@ BAD = [
     (["--bridge", "s2", "--time-step", "1 s"], "--time-step"),
     (["--bridge", "s2", "--max-evaluations", "0"], "--max-evaluations"),
     (["--bridge", "s2", "--screen", "-1"], "--screen"),
+    (["--bridge", "s2", "--starts", "2"], "--starts"),
+    (["--bridge", "s2", "--screen", "4", "--starts", "5"], "--starts"),
+    (["--bridge", "s2", "--screen", "4", "--starts", "two"], "--starts"),
     (
         ["--bridge", "s2", "--fit", "irregularity", "--irregularity-class", "7"],
         "--irregularity-class",
@@ -316,3 +319,38 @@ def test_records_have_no_calibration_test(
     )  # fmt: skip
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "--quantities" in err[0] and "calib" in err[0]
+
+
+def test_a_run_again_with_the_same_out_resumes_from_its_model_runs(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``--out`` keeps every model run in runs.jsonl; the same command again reads them back
+    and gives the same document, to the last digit (the model is deterministic and the
+    descent replays). Static rows only, so the fit takes a second."""
+    arguments = [
+        "field", "calibrate", "--bridge", "s2", "--fit", "chord_ei", "bent_stiffness",
+        "--quantities", "calib,peak", "--out", str(tmp_path), "--json",
+    ]  # fmt: skip
+    assert main(arguments) == 0
+    first = capsys.readouterr()
+    assert (tmp_path / "runs.jsonl").stat().st_size > 0
+    assert main(arguments) == 0
+    second = capsys.readouterr()
+    assert second.out == first.out
+    assert "earlier model runs from" in second.err
+
+
+def test_a_stopped_run_says_where_its_model_runs_are(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from railbridge.studies import calibrate as module
+
+    def stop(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(module, "calibrate", stop)
+    code = main(["field", "calibrate", "--bridge", "s2", "--out", str(tmp_path)])
+    assert code == 130
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert str(tmp_path / "runs.jsonl") in err and "resumes" in err

@@ -135,6 +135,29 @@ def test_bad_input_is_one_line_naming_the_field(
     assert "Traceback" not in err
 
 
+@pytest.mark.parametrize(
+    ("arguments", "named"),
+    [
+        (["run", "--integrator", "euler"], "--integrator"),
+        (["run", "--speed"], "--speed"),
+        (["field", "calibrate", "--max-evaluations", "x"], "--max-evaluations"),
+        (["field", "calibrate", "--seats", "loose"], "--seats"),
+        (["field"], "ACTION"),
+        (["no-such-command"], "COMMAND"),
+    ],
+)
+def test_usage_errors_are_one_line_naming_the_option(
+    capsys: pytest.CaptureFixture[str], arguments: list[str], named: str
+) -> None:
+    """argparse's own errors (a bad choice, a missing value) are one line like railbridge's,
+    naming the option and where to read the usage, not the usage block."""
+    assert main(arguments) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert named in err and "--help" in err
+    assert not err.startswith("usage")
+
+
 def test_reproduce_json_rows(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     assert (
         main(["reproduce", "--tables", "4.8", "--json", "--workers", "1", "--out", str(tmp_path)])

@@ -8,8 +8,9 @@ calibrated back to known parameters in ``tests/regression/test_calibrate_synthet
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -550,3 +551,140 @@ def test_the_protocol_starts_the_play_only_where_it_fits_it(
         {},
     ]
     assert [b for _, _, b in seen][:2] == [{"fixity": 0.5}, {"fixity": 0.5}]
+
+
+def _tilted_well(tilt: float) -> tuple[Callable[[Mapping[str, float], Row], float], list[Measured]]:
+    """Two minima of ``1 + (a² - 1)² + tilt (a + 1)²``, at a = -1 and near a = +1, the
+    second higher by about ``4 tilt`` in every row; measured values alternating 1 ± 0.05, so
+    the residual variance at the optimum is not 0."""
+
+    def well(values: Mapping[str, float], row: Row) -> float:
+        a = values["a"]
+        return 1.0 + (a * a - 1.0) ** 2 + tilt * (a + 1.0) ** 2
+
+    data = [Measured(r, 1.0 + 0.05 * (-1) ** i, np.nan) for i, r in enumerate(ROWS)]
+    return well, data
+
+
+@pytest.mark.parametrize(("tilt", "told_apart"), [(0.001, False), (0.05, True)])
+def test_multi_start_reports_the_minima_the_rows_cannot_tell_apart(
+    tilt: float, told_apart: bool
+) -> None:
+    """From a = 1.2 the descent ends in the minimum near +1; the best of eight Halton points
+    over -2-2 is -1 itself, whose descent ends in the global minimum, which is kept. The
+    other end is reported as indistinguishable when its sum of squares exceeds the kept
+    one's by less than s² χ²₁(0.68) (s² = Σr²/(m - 1), six rows), computed here by hand from
+    the residuals: with tilt 0.001 the excess is ~6 (4 · 0.001)² ≈ 1e-4 against a margin of
+    ~2.8e-3, with tilt 0.05 ~0.24."""
+    import scipy.stats
+
+    well, data = _tilted_well(tilt)
+    result = fit(well, data, ["a"], {"a": 1.2}, {"a": (-2.0, 2.0)}, relative_step=1e-4, screen=8)
+    assert result.values[0] == pytest.approx(-1.0, abs=1e-3)
+    assert len(result.descents) == 2
+    assert result.rms_residual == min(d.rms_residual for d in result.descents)
+    assert result.start == result.descents[1].start  # kept: the descent from the screened point
+
+    def squares(a: float) -> float:
+        return sum((well({"a": a}, d.row) / d.measured - 1.0) ** 2 for d in data)
+
+    local = result.descents[0].values[0]
+    assert 0.9 < local < 1.0
+    margin = squares(result.values[0]) / (len(data) - 1) * scipy.stats.chi2.ppf(0.68, 1)
+    assert bool(squares(local) - squares(result.values[0]) > margin) is told_apart
+    assert result.descents[0].indistinguishable is (not told_apart)
+    assert not result.descents[1].indistinguishable  # the kept end is not "another" one
+    assert [d.values for d in result.alternatives] == ([] if told_apart else [(local,)])
+
+
+def test_several_starts_descend_from_the_best_screened_points() -> None:
+    """``starts`` = 3: descents from the start and from the three best of eight screened
+    points; ends that coincide (within 1 % of the scale) are one minimum, reported once."""
+    well, data = _tilted_well(0.001)
+    result = fit(
+        well, data, ["a"], {"a": 1.2}, {"a": (-2.0, 2.0)}, relative_step=1e-4, screen=8, starts=3
+    )
+    assert len(result.descents) == 4
+    assert result.values[0] == pytest.approx(-1.0, abs=1e-3)
+    assert len(result.alternatives) == 1
+    assert result.alternatives[0].values[0] == pytest.approx(1.0, abs=0.01)
+
+
+@pytest.mark.parametrize(("screen", "starts"), [(0, 2), (4, 5), (4, 0)])
+def test_starts_beyond_the_screened_points_are_refused(screen: int, starts: int) -> None:
+    well, data = _tilted_well(0.0)
+    with pytest.raises(InputError, match="--starts"):
+        fit(well, data, ["a"], {"a": 1.2}, {"a": (-2.0, 2.0)}, screen=screen, starts=starts)
+
+
+def test_a_calibration_predicts_its_rows_at_the_other_minima_too() -> None:
+    """``calibrate`` with a stand-in model: ``damping`` has two wells of nearly equal depth
+    (d = 1 and d ≈ 3) in the fitted rows, and the predicted row is ``damping`` itself, so the
+    kept prediction is ~1 and the other minimum's ~3; ``minima_range`` then spans the two
+    errors against a measured 1.5 (|1/1.5 - 1| and |3/1.5 - 1|: ~33 and ~100 %)."""
+    from types import SimpleNamespace
+
+    from railbridge.studies.calibrate import calibrate, minima_range
+
+    predicted_row = Row("s2", "dlf", "left", 50)
+
+    def value(row: Row, values: Mapping[str, float]) -> float:
+        d = values["damping"]
+        if row == predicted_row:
+            return d
+        return 1.0 + ((d - 2.0) ** 2 - 1.0) ** 2 + 0.001 * (d - 1.0) ** 2
+
+    model = SimpleNamespace(value=value, options=SimpleNamespace(model="pile"))
+    data = [Measured(r, 1.0 + 0.05 * (-1) ** i, np.nan) for i, r in enumerate(ROWS)]
+    result = calibrate(
+        model,  # type: ignore[arg-type]
+        ["damping"],
+        data,
+        [Measured(predicted_row, 1.5, 1.9)],
+        start={"damping": 3.2},
+        bounds={"damping": (0.05, 4.0)},
+        name="(c) S2: stand-in",
+        screen=8,
+    )
+    # The Jacobian's forward step (2 % of the scale, 0.064 here) leaves the ends a few
+    # hundredths from the wells' bottoms: 0.05.
+    kept = result.predicted[0].after
+    other = result.alternatives[0].predicted[0].after if result.alternatives else math.nan
+    assert kept == pytest.approx(1.0, abs=0.05)
+    assert len(result.alternatives) == 1
+    assert other == pytest.approx(3.0, abs=0.05)
+    assert result.alternatives[0].predicted[0].before == result.predicted[0].before
+    low, high = minima_range([result], "(c) S2")["S2 5.7A"]
+    errors = sorted(100.0 * abs(v / 1.5 - 1.0) for v in (kept, other))  # ~33 and ~100 %
+    assert (low, high) == pytest.approx(errors, rel=1e-12)
+    assert result.as_dict()["alternatives"][0]["rms_residual"] > 0.0
+
+
+def test_a_stored_run_is_read_back_instead_of_computed(tmp_path: Path) -> None:
+    """``TrestleModel(store=...)`` appends each evaluation to a JSON-lines file and a new
+    model on the same file reads it back bit for bit instead of computing it (the resume of
+    a stopped fit); a line cut short by the stop and a line of another version are ignored.
+    Checked on the calibration-test row (a static solve) and on a counted stand-in."""
+    from railbridge.studies.calibrate import TrestleModel, defaults
+
+    store = tmp_path / "runs.jsonl"
+    row = Row("s2", "calib", "left", 0)
+    values = defaults() | {"chord_ei": 1.1}
+    first = TrestleModel(store=store)
+    computed = first.value(row, values)
+    calls: list[int] = []
+
+    def counted() -> tuple[float, ...]:
+        calls.append(1)
+        return (0.1 + 0.2, 1.0 / 3.0)
+
+    assert first._remembered(("stand-in",), counted) == (0.1 + 0.2, 1.0 / 3.0)
+    with store.open("a", encoding="utf-8") as stream:
+        stream.write('{"version": "0.0.0-other", "key": "(\'other\',)", "value": [1.0]}\n')
+        stream.write('{"version": "0.1')  # cut short
+    second = TrestleModel(store=store)
+    assert len(second.stored) == 2
+    assert second.value(row, values) == computed  # exactly: JSON keeps a float's repr
+    assert second._remembered(("stand-in",), counted) == (0.1 + 0.2, 1.0 / 3.0)
+    assert calls == [1]
+    assert second._remembered(("other",), lambda: (2.0,)) == (2.0,)  # not another version's

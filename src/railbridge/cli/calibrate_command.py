@@ -102,9 +102,17 @@ def register(actions: Any) -> None:
         type=int,
         default=0,
         metavar="N",
-        help="also evaluate N Halton points over the bounds; if the best beats the start, "
-        "descend from it too and keep the better fit (the model's peaks have local minima; "
-        "default %(default)s: the start alone)",
+        help="also evaluate N Halton points over the bounds and descend from the best of "
+        "them too (--starts of them), keeping the end of least residual (the model's peaks "
+        "have local minima; default %(default)s: the start alone)",
+    )
+    calibrate.add_argument(
+        "--starts",
+        default="1",
+        metavar="K",
+        help="with --screen: descend from the K best screened points as well as from the "
+        "start; the other minima the fitted rows cannot tell from the kept one are reported "
+        "with their predictions (default %(default)s)",
     )
     calibrate.add_argument(
         "--protocol",
@@ -112,7 +120,12 @@ def register(actions: Any) -> None:
         "predict 50; (b) fit S3, refit S2's bents and EI to its crawl rows, predict S2; "
         "(c) leave one speed out",
     )
-    calibrate.add_argument("--out", help="also write calibration.json and predictions.csv here")
+    calibrate.add_argument(
+        "--out",
+        help="also write calibration.json and predictions.csv here, and every model run to "
+        f"{RUNS_FILE} as it is made: the same command with the same --out resumes a stopped "
+        "run from them",
+    )
     calibrate.add_argument("--json", action="store_true", help="print the result as JSON")
     calibrate.set_defaults(handler=handle_calibrate)
 
@@ -239,7 +252,26 @@ def split_records(
     return fitted, predicted
 
 
+#: The file of ``--out`` that holds every model evaluation, so that a stopped run resumes.
+RUNS_FILE = "runs.jsonl"
+
+
 def handle_calibrate(arguments: argparse.Namespace) -> int:
+    """:func:`_calibrate`, telling on a stop where the evaluations made so far are kept."""
+    try:
+        return _calibrate(arguments)
+    except KeyboardInterrupt:
+        kept = (
+            f"; the model runs made so far are in {Path(arguments.out) / RUNS_FILE}, and the "
+            "same command resumes from them"
+            if arguments.out is not None
+            else " (with --out, a stopped run resumes from its model runs)"
+        )
+        print(f"railbridge: interrupted{kept}", file=sys.stderr)
+        return 130
+
+
+def _calibrate(arguments: argparse.Namespace) -> int:
     """Check every option, then fit (or run the protocol) and print the report."""
     from railbridge.cli.paths import output_directory
     from railbridge.io.units import to_si
@@ -252,6 +284,7 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         check_start,
         defaults,
         measured_rows,
+        minima_range,
         parse_speeds,
         pooled,
         reduced_rows,
@@ -266,6 +299,13 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         raise InputError("--max-evaluations", arguments.max_evaluations, "a positive integer")
     if arguments.screen < 0:
         raise InputError("--screen", arguments.screen, "a whole number of points, 0 or more")
+    starts_count = _whole("--starts", arguments.starts)
+    if not 1 <= starts_count <= max(arguments.screen, 1):
+        raise InputError(
+            "--starts",
+            arguments.starts,
+            f"1 to the number of --screen points ({arguments.screen})",
+        )
     records = arguments.records is not None
     text = arguments.quantities
     if text is None:  # all of them; a record holds no calibration test
@@ -295,10 +335,14 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
     if irregularity_class not in range(1, 7):
         raise InputError("--irregularity-class", arguments.irregularity_class, "an FRA class 1-6")
     irregularity_seed = _whole("--irregularity-seed", arguments.irregularity_seed)
+    store = None if out is None else out / RUNS_FILE
     model = TrestleModel(
         ModelOptions(arguments.model, step, irregularity_class, irregularity_seed, arguments.seats),
         progress=lambda text: print(text, file=sys.stderr, flush=True),
+        store=store,
     )
+    if model.stored:
+        print(f"read {len(model.stored)} earlier model runs from {store}", file=sys.stderr)
     if arguments.protocol is not None:
         if arguments.records is not None:
             raise InputError("--records", arguments.records, "not with --protocol (the tables')")
@@ -315,6 +359,7 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
             bounds,
             arguments.max_evaluations,
             arguments.screen,
+            starts_count,
         )
     else:
         if arguments.bridge is None:
@@ -376,12 +421,18 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
                 name=label,
                 max_evaluations=arguments.max_evaluations,
                 screen=arguments.screen,
+                starts=starts_count,
             )
         ]
     document: dict[str, Any] = {"calibrations": [r.as_dict() for r in results]}
     if arguments.protocol is not None and "c" in cases:
         document["leave_one_speed_out_percent"] = {
             bridge: pooled(results, f"(c) {bridge}") for bridge in ("S2", "S3")
+        }
+    if any(r.alternatives for r in results):
+        document["minima_range_percent"] = {
+            prefix: {table: list(span) for table, span in minima_range(results, prefix).items()}
+            for prefix in _range_groups(results)
         }
     if out is not None:
         write_calibration(out, document)
@@ -390,6 +441,14 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
         return 0
     for result in results:
         print_calibration(result)
+    if "minima_range_percent" in document:
+        print(
+            "\nmean absolute error after calibration (%), over the minima the fitted rows "
+            "cannot tell apart (least - largest):"
+        )
+        for prefix, tables in document["minima_range_percent"].items():
+            for table, (low, high) in tables.items():
+                print(f"  {prefix:12s} {table:9s} {low:6.2f} - {high:6.2f}")
     if "leave_one_speed_out_percent" in document:
         print("\n(c) leave one speed out, all speeds predicted once: mean absolute error (%)")
         for tables in document["leave_one_speed_out_percent"].values():
@@ -399,6 +458,23 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
                     f"{mae['before']:6.2f}  after {mae['after']:6.2f}"
                 )
     return 0
+
+
+def _range_groups(results: list[Any]) -> list[str]:
+    """The name prefixes whose predictions :func:`minima_range` pools: a protocol's
+    (a) and (c) per bridge and (b); a single calibration by its name."""
+    groups = []
+    for result in results:
+        name = result.name
+        if name.startswith("(a) ") or name.startswith("(c) "):
+            prefix = name[:6]  # "(a) S3"
+        elif name.startswith("(b) "):
+            prefix = "(b)"
+        else:
+            prefix = name
+        if result.predicted and prefix not in groups:
+            groups.append(prefix)
+    return groups
 
 
 def print_calibration(result: Any) -> None:
@@ -425,6 +501,17 @@ def print_calibration(result: Any) -> None:
         )
     for line in fitted.warnings:
         print(f"railbridge: warning: {line}", file=sys.stderr)
+    for alternative in result.alternatives:
+        print(
+            f"  another minimum the fitted rows cannot tell apart (rms "
+            f"{alternative.descent.rms_residual:.4f}): "
+            + ", ".join(
+                f"{n} {v:.4g}"
+                for n, v in zip(fitted.names, alternative.descent.values, strict=True)
+            )
+        )
+        for table, mae in mean_absolute_errors(alternative.predicted).items():
+            print(f"    its predicted rows MAE (%) {table:9s} after {mae['after']:6.2f}")
     for title, rows in (("fitted rows", result.fitted_on), ("predicted rows", result.predicted)):
         if not rows:
             continue

@@ -115,9 +115,19 @@ class _VersionAction(argparse.Action):
         parser.exit()
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line (``railbridge run: error: argument
+    --integrator: invalid choice: ...; see railbridge run --help``), like railbridge's own
+    input errors, rather than the usage block and the error; its sub-command parsers are of
+    the same class."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message}; see {self.prog} --help\n")
+
+
 def _top_parser() -> tuple[argparse.ArgumentParser, Any]:
     """The program's parser and its (still empty) group of sub-command parsers."""
-    parser = argparse.ArgumentParser(prog=PROGRAM, description=DESCRIPTION)
+    parser = _Parser(prog=PROGRAM, description=DESCRIPTION)
     parser.add_argument(
         "--version", action=_VersionAction, help="print the version of railbridge and exit"
     )

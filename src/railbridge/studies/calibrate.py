@@ -38,6 +38,7 @@ is raised when two parameters correlate beyond :data:`CORRELATION_LIMIT` or the 
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -64,6 +65,7 @@ from railbridge.presets import load_train
 from railbridge.profiles.irregularity import Irregularity, RandomTrack
 from railbridge.profiles.track import TrackProfile
 from railbridge.results.crossing import Crossing
+from railbridge.results.describe import railbridge_version
 from railbridge.results.factors import (
     midspan_load_factors,
     net_displacement,
@@ -505,12 +507,51 @@ def entry_states(values: Mapping[str, float]) -> tuple[VehicleState, ...]:
 @dataclass
 class TrestleModel:
     """The trestle model of the measured rows, its evaluations cached (same parameters, same
-    result): a fit's Jacobian and the protocol's repeated fits reuse them."""
+    result): a fit's Jacobian and the protocol's repeated fits reuse them.
+
+    With a ``store`` (a JSON-lines file), every evaluation is also appended to it as soon as
+    it is made, and the evaluations already there (of this version of railbridge) are read
+    first: the model is deterministic, so a fit or protocol run again after a stop replays
+    its descents from the store and goes on from where it stopped."""
 
     options: ModelOptions = field(default_factory=ModelOptions)
     progress: Callable[[str], None] | None = None
     cache: dict[tuple[object, ...], tuple[float, ...]] = field(default_factory=dict)
     runs: int = 0
+    store: Path | None = None
+    stored: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    """The evaluations read from ``store``, by the text of their key."""
+
+    def __post_init__(self) -> None:
+        if self.store is None or not self.store.exists():
+            return
+        version = railbridge_version()
+        with self.store.open(encoding="utf-8") as stream:
+            for line in stream:
+                try:
+                    entry = json.loads(line)
+                except json.JSONDecodeError:  # a line cut short by the stop
+                    continue
+                if isinstance(entry, dict) and entry.get("version") == version:
+                    self.stored[str(entry["key"])] = tuple(float(v) for v in entry["value"])
+
+    def _remembered(
+        self, key: tuple[object, ...], compute: Callable[[], tuple[float, ...]]
+    ) -> tuple[float, ...]:
+        """The cached value of ``key``, else the stored one, else ``compute()``'s (stored)."""
+        if key in self.cache:
+            return self.cache[key]
+        text = repr(key)
+        if text in self.stored:
+            value = self.stored[text]
+        else:
+            value = tuple(float(v) for v in compute())
+            if self.store is not None:
+                line = {"version": railbridge_version(), "key": text, "value": list(value)}
+                with self.store.open("a", encoding="utf-8") as stream:
+                    stream.write(json.dumps(line) + "\n")
+        self.cache[key] = value
+        return value
 
     def _built(self, bridge: str, values: Mapping[str, float]) -> tuple[Structure, Train]:
         structure = variants(BRIDGES[bridge].preset)[MODELS[self.options.model]]
@@ -528,33 +569,36 @@ class TrestleModel:
     def factors(self, bridge: str, values: Mapping[str, float], speed: float) -> tuple[float, ...]:
         """``(DDF left, DDF right, DLF left, DLF right, trough left, trough right)`` at
         ``speed`` mph (the troughs, the rigid-body movements at speed, in m)."""
-        key = self._key(bridge, values, speed)
-        if key not in self.cache:
-            structure, train = self._built(bridge, values)
-            scenario = CrossingScenario(
-                structure,
-                train,
-                speed * MPH,
-                time_step=self.options.time_step,
-                gravity=THESIS_GRAVITY,
-                initial="static" if structure.track is not None else "rest",
-                irregularity=irregularity_of(
-                    structure, train, self.options, (defaults() | dict(values))["irregularity"]
-                ),
-                vehicle_states=entry_states(values),
-            )
-            crossing = simulate_crossing(scenario)
-            index = BRIDGES[bridge].span
-            supports = structure.support_positions
-            midspan = 0.5 * (supports[index] + supports[index + 1])
-            dlf = midspan_load_factors(crossing, index)
-            ddf, troughs = net_factors(crossing, midspan)
-            self.cache[key] = (*ddf, *dlf, *troughs)
-            self.runs += 1
-            if self.progress is not None:
-                shown = ", ".join(f"{k} {v:.4g}" for k, v in values.items())
-                self.progress(f"run {self.runs}: {BRIDGES[bridge].label} {speed} mph ({shown})")
-        return self.cache[key]
+        return self._remembered(
+            self._key(bridge, values, speed), lambda: self._factors(bridge, values, speed)
+        )
+
+    def _factors(self, bridge: str, values: Mapping[str, float], speed: float) -> tuple[float, ...]:
+        """:meth:`factors` computed: one crossing."""
+        structure, train = self._built(bridge, values)
+        scenario = CrossingScenario(
+            structure,
+            train,
+            speed * MPH,
+            time_step=self.options.time_step,
+            gravity=THESIS_GRAVITY,
+            initial="static" if structure.track is not None else "rest",
+            irregularity=irregularity_of(
+                structure, train, self.options, (defaults() | dict(values))["irregularity"]
+            ),
+            vehicle_states=entry_states(values),
+        )
+        crossing = simulate_crossing(scenario)
+        index = BRIDGES[bridge].span
+        supports = structure.support_positions
+        midspan = 0.5 * (supports[index] + supports[index + 1])
+        dlf = midspan_load_factors(crossing, index)
+        ddf, troughs = net_factors(crossing, midspan)
+        self.runs += 1
+        if self.progress is not None:
+            shown = ", ".join(f"{k} {v:.4g}" for k, v in values.items())
+            self.progress(f"run {self.runs}: {BRIDGES[bridge].label} {speed} mph ({shown})")
+        return (*ddf, *dlf, *troughs)
 
     def rigid_body_movement(self, bridge: str, values: Mapping[str, float]) -> tuple[float, ...]:
         """The crawl-speed rigid-body movement (m) per chord (:func:`rigid_body_movement`):
@@ -578,11 +622,11 @@ class TrestleModel:
         quantity: str,
         compute: Callable[[Structure, Train, int], tuple[float, float]],
     ) -> tuple[float, ...]:
-        key = self._key(bridge, values, quantity)
-        if key not in self.cache:
+        def evaluate() -> tuple[float, ...]:
             structure, train = self._built(bridge, values)
-            self.cache[key] = compute(structure, train, BRIDGES[bridge].span)
-        return self.cache[key]
+            return compute(structure, train, BRIDGES[bridge].span)
+
+        return self._remembered(self._key(bridge, values, quantity), evaluate)
 
     def value(self, row: Row, values: Mapping[str, float]) -> float:
         """The model's value of ``row``."""
@@ -742,6 +786,41 @@ def rigid_body_movement(
 
 
 @dataclass(frozen=True)
+class Descent:
+    """One descent of :func:`fit`: where it began, where it ended, and how well it fits."""
+
+    start: tuple[float, ...]
+    values: tuple[float, ...]
+    rms_residual: float
+    evaluations: int
+    indistinguishable: bool = False
+    """Whether this is another minimum that the rows cannot tell from the kept one: its sum
+    of squared residuals exceeds the kept one's by less than ``s² χ²ₙ(0.68)``
+    (:data:`INDISTINGUISHABLE`), with ``s²`` the kept fit's residual variance and ``n`` the
+    number of parameters, and it lies more than :data:`DISTINCT` of some parameter's scale
+    from the kept end and from every earlier such end. False for the kept end itself."""
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready."""
+        return {
+            "start": list(self.start),
+            "values": list(self.values),
+            "rms_residual": self.rms_residual,
+            "evaluations": self.evaluations,
+            "indistinguishable": self.indistinguishable,
+        }
+
+
+#: The confidence of the joint region within which two ends of a multi-start fit are taken
+#: as minima the rows cannot tell apart (:attr:`Descent.indistinguishable`).
+INDISTINGUISHABLE = 0.68
+#: How far apart (a fraction of a parameter's scale, its start or 5 % of its bounds) two
+#: ends must lie in some parameter to be two minima rather than one (the descents stop at a
+#: relative step of 1e-4).
+DISTINCT = 0.01
+
+
+@dataclass(frozen=True)
 class Fit:
     """The outcome of :func:`fit` (``start`` is where the kept descent began; ``evaluations``
     counts that descent's residual evaluations, not the screening's or a discarded one's).
@@ -764,6 +843,14 @@ class Fit:
     """The Jacobian's forward-difference step of each parameter."""
     on_bound: tuple[str, ...] = ()
     """The parameters that ended on a bound (their uncertainty is not meaningful)."""
+    descents: tuple[Descent, ...] = ()
+    """Every descent (the kept one among them), in the order they ran: from the start, then
+    from the screened points, best first."""
+
+    @property
+    def alternatives(self) -> tuple[Descent, ...]:
+        """The other minima the rows cannot tell from the kept one."""
+        return tuple(d for d in self.descents if d.indistinguishable)
 
     @property
     def parameters(self) -> dict[str, float]:
@@ -796,6 +883,7 @@ class Fit:
             "evaluations": self.evaluations,
             "message": self.message,
             "warnings": list(self.warnings),
+            "descents": [d.as_dict() for d in self.descents],
         }
 
 
@@ -831,6 +919,7 @@ def fit(
     max_evaluations: int = 40,
     relative_step: float = 0.02,
     screen: int = 0,
+    starts: int = 1,
 ) -> Fit:
     """Bounded least squares of the relative residuals ``(model - measured) / measured``.
 
@@ -843,12 +932,16 @@ def fit(
     rank-deficient Jacobian and parameters that end on a bound.
 
     With ``screen`` > 0, ``screen`` points of a Halton sequence over the bounds
-    (:func:`screening_points`) are evaluated too; if the best of them has a smaller sum of
-    squares than ``start``, a second descent starts from it, and the better of the two ends
-    is the fit (its ``start`` says which): the model's peaks are not smooth in damping and
-    stiffness, and a descent from the preset alone can end in a local minimum.
+    (:func:`screening_points`) are evaluated too, and descents start from the ``starts``
+    best of them as well as from ``start``; the end of least sum of squares is the fit (its
+    ``start`` says which), and every end is kept in ``descents``, marked where the rows
+    cannot tell it from the fit's (:attr:`Descent.indistinguishable`): the model's peaks are
+    not smooth in damping and stiffness, and a descent from the preset alone can end in a
+    local minimum.
     """
     check_start(names, start, bounds)
+    if not 1 <= starts <= max(screen, 1):
+        raise InputError("--starts", starts, f"1 to the number of screened points ({screen})")
     fixed = dict(fixed or {})
     low = np.array([bounds[n][0] for n in names])
     high = np.array([bounds[n][1] for n in names])
@@ -891,16 +984,15 @@ def fit(
             ftol=1e-6,
         )
 
-    result = descend(x0)
+    origins = [x0]
     if screen > 0:
         candidates = screening_points(low, high, screen)
         costs = np.array([float(np.sum(residuals(c) ** 2)) for c in candidates])
-        costs[~np.isfinite(costs)] = np.inf  # a point where the model fails is no start
-        best = candidates[int(np.argmin(costs))]
-        if float(np.min(costs)) < float(np.sum(residuals(x0) ** 2)):
-            other = descend(best)
-            if other.cost < result.cost:
-                result, x0 = other, best
+        order = [int(i) for i in np.argsort(costs, kind="stable") if np.isfinite(costs[i])]
+        origins += [candidates[i] for i in order[:starts]]  # a failed point is no start
+    ends = [descend(origin) for origin in origins]
+    kept = min(range(len(ends)), key=lambda i: float(ends[i].cost))
+    result, x0 = ends[kept], origins[kept]
     x = np.asarray(result.x, dtype=float)
     final = np.asarray(result.fun, dtype=float)
     matrix = jacobian(x)
@@ -919,6 +1011,27 @@ def fit(
                 f"{name} ended on a bound ({x[index]:.4g}; bounds {low[index]:g}-{high[index]:g}):"
                 " its uncertainty is not meaningful; the data push it past the bound"
             )
+    squares = float(final @ final)
+    variance = squares / (final.size - x.size) if final.size > x.size else 0.0
+    margin = variance * float(scipy.stats.chi2.ppf(INDISTINGUISHABLE, x.size))
+    minima = [x]
+    descents = []
+    for origin, end in zip(origins, ends, strict=True):
+        there = np.asarray(end.x, dtype=float)
+        other = 2.0 * float(end.cost) - squares <= margin and all(
+            np.any(np.abs(there - m) > DISTINCT * scale) for m in minima
+        )
+        if other:
+            minima.append(there)
+        descents.append(
+            Descent(
+                start=tuple(float(v) for v in origin),
+                values=tuple(float(v) for v in there),
+                rms_residual=float(np.sqrt(np.mean(np.asarray(end.fun) ** 2))),
+                evaluations=int(end.nfev),
+                indistinguishable=other,
+            )
+        )
     return Fit(
         names=tuple(names),
         start=tuple(float(v) for v in x0),
@@ -933,6 +1046,7 @@ def fit(
         warnings=tuple(warnings),
         steps=tuple(float(relative_step * v) for v in scale),
         on_bound=tuple(bounded),
+        descents=tuple(descents),
     )
 
 
@@ -1085,6 +1199,25 @@ def _json_errors(predictions: Sequence[Prediction]) -> dict[str, dict[str, float
 
 
 @dataclass(frozen=True)
+class Alternative:
+    """The predicted rows of a calibration at another minimum of its fit that the fitted
+    rows cannot tell from the kept one (:attr:`Fit.alternatives`): how far the prediction
+    depends on which minimum the descent found."""
+
+    descent: Descent
+    predicted: tuple[Prediction, ...]
+
+    def as_dict(self, names: Sequence[str]) -> dict[str, object]:
+        """JSON-ready."""
+        return {
+            "parameters": dict(zip(names, self.descent.values, strict=True)),
+            "rms_residual": self.descent.rms_residual,
+            "predicted": [p.as_dict() for p in self.predicted],
+            "mae_predicted_percent": _json_errors(self.predicted),
+        }
+
+
+@dataclass(frozen=True)
 class Calibration:
     """A fit on some rows and the predictions of others (:func:`calibrate`)."""
 
@@ -1092,6 +1225,8 @@ class Calibration:
     fitted: Fit
     fitted_on: tuple[Prediction, ...]
     predicted: tuple[Prediction, ...]
+    alternatives: tuple[Alternative, ...] = ()
+    """The predicted rows at each of the fit's other indistinguishable minima."""
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready."""
@@ -1102,6 +1237,7 @@ class Calibration:
             "predicted": [p.as_dict() for p in self.predicted],
             "mae_fitted_on_percent": _json_errors(self.fitted_on),
             "mae_predicted_percent": _json_errors(self.predicted),
+            "alternatives": [a.as_dict(self.fitted.names) for a in self.alternatives],
         }
 
 
@@ -1117,6 +1253,7 @@ def calibrate(
     before: Mapping[str, float] | None = None,
     screen: int = 0,
     prediction_errors: bool = True,
+    starts: int = 1,
 ) -> Calibration:
     """Fit ``names`` to ``fit_rows`` with ``model``, then predict ``predict_rows`` with the
     fitted values (the parameters are the same scales on each bridge's preset, so a fit on
@@ -1125,7 +1262,9 @@ def calibrate(
     movement, damping). The *before* values of the rows are the model's at ``before``
     (default: at the start). ``prediction_errors`` False leaves the predicted rows without
     a standard error: for parameters carried over from another fit, whose uncertainty the
-    fit here does not hold."""
+    fit here does not hold. ``screen`` and ``starts`` are :func:`fit`'s; the predicted rows
+    are also given at each other minimum the fitted rows cannot tell from the kept one
+    (``alternatives``)."""
     check_parameters(names, model.options.model)
     first = defaults() | dict(start or {})
     reference = first if before is None else defaults() | dict(before)
@@ -1139,6 +1278,7 @@ def calibrate(
         fixed={k: v for k, v in first.items() if k not in names},
         max_evaluations=max_evaluations,
         screen=screen,
+        starts=starts,
     )
     after = first | fitted.parameters
 
@@ -1160,7 +1300,19 @@ def calibrate(
             for d in data
         )
 
-    return Calibration(name, fitted, rows(fit_rows, False), rows(predict_rows, prediction_errors))
+    predicted = rows(predict_rows, prediction_errors)
+    alternatives = tuple(
+        Alternative(
+            descent,
+            tuple(
+                replace(p, after=model.value(p.row, values), after_standard_error=math.nan)
+                for p in predicted
+            ),
+        )
+        for descent in fitted.alternatives
+        for values in [first | dict(zip(fitted.names, descent.values, strict=True))]
+    )
+    return Calibration(name, fitted, rows(fit_rows, False), predicted, alternatives)
 
 
 #: The quantities the validation protocol fits.
@@ -1193,6 +1345,7 @@ def validation_protocol(
     bounds: Mapping[str, tuple[float, float]] | None = None,
     max_evaluations: int = 40,
     screen: int = 0,
+    starts: int = 1,
 ) -> list[Calibration]:
     """The protocol of the issue, each fit on rows that exclude the predicted ones:
 
@@ -1243,6 +1396,7 @@ def validation_protocol(
                 max_evaluations,
                 before=before,
                 screen=screen,
+                starts=starts,
             )
         )
 
@@ -1275,6 +1429,7 @@ def validation_protocol(
                 max_evaluations,
                 before=before,
                 screen=screen,
+                starts=starts,
             )
             results.append(first)
             if own:
@@ -1294,6 +1449,7 @@ def validation_protocol(
                         max_evaluations,
                         before=before,
                         screen=screen,
+                        starts=starts,
                         prediction_errors=False,
                     )
                 )
@@ -1318,6 +1474,37 @@ def pooled(calibrations: Sequence[Calibration], prefix: str) -> dict[str, dict[s
     starts with ``prefix`` (leave-one-speed-out: each speed predicted once)."""
     rows = [p for c in calibrations if c.name.startswith(prefix) for p in c.predicted]
     return mean_absolute_errors(rows)
+
+
+def minima_range(
+    calibrations: Sequence[Calibration], prefix: str
+) -> dict[str, tuple[float, float]]:
+    """Per bridge and table, the least and the largest mean absolute error (%) after
+    calibration over the predicted rows of the calibrations whose names start with
+    ``prefix``, when each of them may have ended in its kept minimum or in any of its
+    indistinguishable others (:attr:`Calibration.alternatives`): how much of a result is
+    the descent's choice among minima the fitted rows cannot tell apart."""
+    low: dict[str, float] = {}
+    high: dict[str, float] = {}
+    count: dict[str, int] = {}
+    for c in calibrations:
+        if not c.name.startswith(prefix):
+            continue
+        options = [c.predicted, *(a.predicted for a in c.alternatives)]
+        sums: list[dict[str, float]] = []
+        for predicted in options:
+            totals: dict[str, float] = {}
+            for p in predicted:
+                key = f"{BRIDGES[p.row.bridge].label} {p.row.table}"
+                totals[key] = totals.get(key, 0.0) + 100.0 * abs(p.after / p.measured - 1.0)
+            sums.append(totals)
+        for p in c.predicted:
+            key = f"{BRIDGES[p.row.bridge].label} {p.row.table}"
+            count[key] = count.get(key, 0) + 1
+        for key in sums[0]:
+            low[key] = low.get(key, 0.0) + min(t[key] for t in sums)
+            high[key] = high.get(key, 0.0) + max(t[key] for t in sums)
+    return {key: (low[key] / count[key], high[key] / count[key]) for key in sorted(low)}
 
 
 if __name__ == "__main__":
