@@ -322,11 +322,13 @@ def test_records_have_no_calibration_test(
 
 
 def test_a_run_again_with_the_same_out_resumes_from_its_model_runs(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """``--out`` keeps every model run in runs.jsonl; the same command again reads them back
-    and gives the same document, to the last digit (the model is deterministic and the
-    descent replays). Static rows only, so the fit takes a second."""
+    """``--out`` keeps every model run in runs.jsonl; the same command again reads them all
+    back (it builds no model) and gives the same document, to the last digit (the model is
+    deterministic and the descent replays). Static rows only, so the fit takes a second."""
+    from railbridge.studies.calibrate import TrestleModel
+
     arguments = [
         "field", "calibrate", "--bridge", "s2", "--fit", "chord_ei", "bent_stiffness",
         "--quantities", "calib,peak", "--out", str(tmp_path), "--json",
@@ -334,6 +336,11 @@ def test_a_run_again_with_the_same_out_resumes_from_its_model_runs(
     assert main(arguments) == 0
     first = capsys.readouterr()
     assert (tmp_path / "runs.jsonl").stat().st_size > 0
+
+    def not_again(*args: object) -> None:
+        raise AssertionError("computed again, not read back")
+
+    monkeypatch.setattr(TrestleModel, "_built", not_again)
     assert main(arguments) == 0
     second = capsys.readouterr()
     assert second.out == first.out

@@ -573,9 +573,11 @@ def test_multi_start_reports_the_minima_the_rows_cannot_tell_apart(
     """From a = 1.2 the descent ends in the minimum near +1; the best of eight Halton points
     over -2-2 is -1 itself, whose descent ends in the global minimum, which is kept. The
     other end is reported as indistinguishable when its sum of squares exceeds the kept
-    one's by less than s² χ²₁(0.68) (s² = Σr²/(m - 1), six rows), computed here by hand from
-    the residuals: with tilt 0.001 the excess is ~6 (4 · 0.001)² ≈ 1e-4 against a margin of
-    ~2.8e-3, with tilt 0.05 ~0.24."""
+    one's by at most n s² F(0.68; n, m - n) (Bates and Watts 1988, Section 6.1), here with
+    n = 1 and m = 6 rows, where F(1, ν) is the square of Student's t with ν degrees of
+    freedom, so the margin is s² t₅(0.84)² (two-sided 68 %), computed here by hand from the
+    residuals: with tilt 0.001 the excess is ~6 (4 · 0.001)² ≈ 1e-4 against a margin of
+    ~3.6e-3, with tilt 0.05 ~0.24."""
     import scipy.stats
 
     well, data = _tilted_well(tilt)
@@ -590,10 +592,11 @@ def test_multi_start_reports_the_minima_the_rows_cannot_tell_apart(
 
     local = result.descents[0].values[0]
     assert 0.9 < local < 1.0
-    margin = squares(result.values[0]) / (len(data) - 1) * scipy.stats.chi2.ppf(0.68, 1)
+    margin = squares(result.values[0]) / (len(data) - 1) * scipy.stats.t.ppf(0.84, 5) ** 2
     assert bool(squares(local) - squares(result.values[0]) > margin) is told_apart
     assert result.descents[0].indistinguishable is (not told_apart)
     assert not result.descents[1].indistinguishable  # the kept end is not "another" one
+    assert all(d.converged for d in result.descents)
     assert [d.values for d in result.alternatives] == ([] if told_apart else [(local,)])
 
 
@@ -608,6 +611,16 @@ def test_several_starts_descend_from_the_best_screened_points() -> None:
     assert result.values[0] == pytest.approx(-1.0, abs=1e-3)
     assert len(result.alternatives) == 1
     assert result.alternatives[0].values[0] == pytest.approx(1.0, abs=0.01)
+
+
+def test_an_unconverged_end_is_no_other_minimum() -> None:
+    """A descent stopped by ``max_evaluations`` before its tolerances is recorded as not
+    converged and never reported as another minimum (with one evaluation, neither descent
+    of the tilted well converges)."""
+    well, data = _tilted_well(0.001)
+    result = fit(well, data, ["a"], {"a": 1.2}, {"a": (-2.0, 2.0)}, max_evaluations=1, screen=8)
+    assert not any(d.converged for d in result.descents)
+    assert result.alternatives == ()
 
 
 @pytest.mark.parametrize(("screen", "starts"), [(0, 2), (4, 5), (4, 0)])
@@ -680,11 +693,66 @@ def test_a_stored_run_is_read_back_instead_of_computed(tmp_path: Path) -> None:
 
     assert first._remembered(("stand-in",), counted) == (0.1 + 0.2, 1.0 / 3.0)
     with store.open("a", encoding="utf-8") as stream:
-        stream.write('{"version": "0.0.0-other", "key": "(\'other\',)", "value": [1.0]}\n')
-        stream.write('{"version": "0.1')  # cut short
+        stream.write('{"revision": "0000", "key": "(\'other\',)", "value": [1.0]}\n')
+        stream.write('{"revision": "bb03')  # cut short
     second = TrestleModel(store=store)
-    assert len(second.stored) == 2
+    assert set(second.stored) == {repr(key) for key in first.cache}
+
+    def not_again(*args: object) -> None:
+        raise AssertionError("computed again, not read back")
+
+    second._built = not_again  # type: ignore[method-assign]
     assert second.value(row, values) == computed  # exactly: JSON keeps a float's repr
     assert second._remembered(("stand-in",), counted) == (0.1 + 0.2, 1.0 / 3.0)
     assert calls == [1]
-    assert second._remembered(("other",), lambda: (2.0,)) == (2.0,)  # not another version's
+    assert second._remembered(("other",), lambda: (2.0,)) == (2.0,)  # not another revision's
+    third = TrestleModel(store=store)  # the line after the cut one is whole
+    assert third.stored[repr(("other",))] == (2.0,)
+
+
+def test_protocol_b_refits_s2_from_every_other_minimum_of_s3s_fit(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """(b): when S3's fit has another indistinguishable minimum, S2's refit runs from it too,
+    carrying that minimum's values of the parameters not refitted, and its prediction joins
+    the prediction's alternatives (with its own other minima), so that ``minima_range``
+    spans the choice among S3's minima as well. ``calibrate`` is a stand-in recording what
+    it is given."""
+    from railbridge.studies import calibrate as module
+
+    seen: list[tuple[tuple[str, ...], dict[str, float]]] = []
+
+    def prediction(after: float) -> tuple[Prediction, ...]:
+        return (Prediction(Row("s2", "ddf", "left", 50), 1.5, 1.2, 1.1, after),)
+
+    def stand_in(model, names, fit_rows, predict_rows, start, bounds, name, most, **options):  # type: ignore[no-untyped-def]
+        seen.append((tuple(names), dict(start)))
+        empty = module.Fit((), (), (), (), (), (), (), 0.1, 1, "", ())
+        if name.startswith("(b) fit S3"):
+            other = module.Alternative({"damping": 0.9, "fixity": 0.5}, 0.101, ())
+            return module.Calibration(name, empty, (), (), (other,))
+        if start["damping"] == 0.9:  # from S3's other minimum: bents 2, its own other one 3
+            fitted = replace(empty, names=("bent_stiffness",), values=(2.0,), rms_residual=0.2)
+            third = module.Alternative({"bent_stiffness": 3.0}, 0.21, prediction(1.5))
+            return module.Calibration(name, fitted, (), prediction(1.3), (third,))
+        fitted = replace(empty, names=("bent_stiffness",), values=(1.0,), rms_residual=0.19)
+        return module.Calibration(name, fitted, (), prediction(1.2))
+
+    monkeypatch.setattr(module, "calibrate", stand_in)
+    model = module.TrestleModel(module.ModelOptions(seats="held"))
+    results = module.validation_protocol(
+        model, ("bent_stiffness", "damping", "fixity"), cases=("b",), start={"damping": 0.4}
+    )
+    assert [names for names, _ in seen] == [
+        ("bent_stiffness", "damping", "fixity"),
+        ("bent_stiffness",),
+        ("bent_stiffness",),
+    ]
+    assert seen[2][1]["damping"] == 0.9 and seen[2][1]["fixity"] == 0.5
+    transfer = results[-1]
+    assert [dict(a.parameters) for a in transfer.alternatives] == [
+        {"damping": 0.9, "fixity": 0.5, "bent_stiffness": 2.0},
+        {"damping": 0.9, "fixity": 0.5, "bent_stiffness": 3.0},
+    ]
+    low, high = module.minima_range(results, "(b)")["S2 5.8A"]
+    assert (low, high) == pytest.approx((0.0, 100.0 * (1.0 - 1.2 / 1.5)))  # 1.5 and 1.2

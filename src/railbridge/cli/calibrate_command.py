@@ -300,6 +300,8 @@ def _calibrate(arguments: argparse.Namespace) -> int:
     if arguments.screen < 0:
         raise InputError("--screen", arguments.screen, "a whole number of points, 0 or more")
     starts_count = _whole("--starts", arguments.starts)
+    if arguments.screen == 0 and starts_count != 1:
+        raise InputError("--starts", arguments.starts, "1 without --screen (starts are screened)")
     if not 1 <= starts_count <= max(arguments.screen, 1):
         raise InputError(
             "--starts",
@@ -354,7 +356,7 @@ def _calibrate(arguments: argparse.Namespace) -> int:
             names,
             quantities,
             cases,
-            None,
+            model.progress,
             starts,
             bounds,
             arguments.max_evaluations,
@@ -503,12 +505,9 @@ def print_calibration(result: Any) -> None:
         print(f"railbridge: warning: {line}", file=sys.stderr)
     for alternative in result.alternatives:
         print(
-            f"  another minimum the fitted rows cannot tell apart (rms "
-            f"{alternative.descent.rms_residual:.4f}): "
-            + ", ".join(
-                f"{n} {v:.4g}"
-                for n, v in zip(fitted.names, alternative.descent.values, strict=True)
-            )
+            f"  {alternative.origin}, which the fitted rows cannot tell apart (rms "
+            f"{alternative.rms_residual:.4f}): "
+            + ", ".join(f"{n} {v:.4g}" for n, v in alternative.parameters.items())
         )
         for table, mae in mean_absolute_errors(alternative.predicted).items():
             print(f"    its predicted rows MAE (%) {table:9s} after {mae['after']:6.2f}")

@@ -38,6 +38,8 @@ is raised when two parameters correlate beyond :data:`CORRELATION_LIMIT` or the 
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import math
 from collections.abc import Callable, Mapping, Sequence
@@ -65,7 +67,6 @@ from railbridge.presets import load_train
 from railbridge.profiles.irregularity import Irregularity, RandomTrack
 from railbridge.profiles.track import TrackProfile
 from railbridge.results.crossing import Crossing
-from railbridge.results.describe import railbridge_version
 from railbridge.results.factors import (
     midspan_load_factors,
     net_displacement,
@@ -504,15 +505,28 @@ def entry_states(values: Mapping[str, float]) -> tuple[VehicleState, ...]:
     return tuple(VehicleState(pitch=-scale * pitch) for pitch in LISTING_INITIAL_PITCH)
 
 
+@functools.cache
+def model_revision() -> str:
+    """A digest of every file of the installed railbridge package (its code, presets and
+    tables; not its caches): a stored model run is reused only by the same code and data."""
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*")):
+        if path.is_file() and "__pycache__" not in path.parts:
+            digest.update(path.relative_to(root).as_posix().encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
 @dataclass
 class TrestleModel:
     """The trestle model of the measured rows, its evaluations cached (same parameters, same
     result): a fit's Jacobian and the protocol's repeated fits reuse them.
 
     With a ``store`` (a JSON-lines file), every evaluation is also appended to it as soon as
-    it is made, and the evaluations already there (of this version of railbridge) are read
-    first: the model is deterministic, so a fit or protocol run again after a stop replays
-    its descents from the store and goes on from where it stopped."""
+    it is made, and the evaluations already there are read first, those of the same
+    :func:`model_revision` only: the model is deterministic, so a fit or protocol run again
+    after a stop replays its descents from the store and goes on from where it stopped."""
 
     options: ModelOptions = field(default_factory=ModelOptions)
     progress: Callable[[str], None] | None = None
@@ -525,15 +539,18 @@ class TrestleModel:
     def __post_init__(self) -> None:
         if self.store is None or not self.store.exists():
             return
-        version = railbridge_version()
-        with self.store.open(encoding="utf-8") as stream:
-            for line in stream:
-                try:
-                    entry = json.loads(line)
-                except json.JSONDecodeError:  # a line cut short by the stop
-                    continue
-                if isinstance(entry, dict) and entry.get("version") == version:
+        revision = model_revision()
+        text = self.store.read_text(encoding="utf-8")
+        for line in text.splitlines():
+            try:
+                entry = json.loads(line)
+                if entry["revision"] == revision:
                     self.stored[str(entry["key"])] = tuple(float(v) for v in entry["value"])
+            except (json.JSONDecodeError, KeyError, TypeError, ValueError):
+                continue  # a line cut short by the stop, or not one of ours
+        if text and not text.endswith("\n"):  # end the cut line: the next run starts its own
+            with self.store.open("a", encoding="utf-8") as stream:
+                stream.write("\n")
 
     def _remembered(
         self, key: tuple[object, ...], compute: Callable[[], tuple[float, ...]]
@@ -547,7 +564,7 @@ class TrestleModel:
         else:
             value = tuple(float(v) for v in compute())
             if self.store is not None:
-                line = {"version": railbridge_version(), "key": text, "value": list(value)}
+                line = {"revision": model_revision(), "key": text, "value": list(value)}
                 with self.store.open("a", encoding="utf-8") as stream:
                     stream.write(json.dumps(line) + "\n")
         self.cache[key] = value
@@ -793,12 +810,18 @@ class Descent:
     values: tuple[float, ...]
     rms_residual: float
     evaluations: int
+    converged: bool = True
+    """Whether the descent met its tolerances (False: it stopped at ``max_evaluations``)."""
     indistinguishable: bool = False
-    """Whether this is another minimum that the rows cannot tell from the kept one: its sum
-    of squared residuals exceeds the kept one's by less than ``s² χ²ₙ(0.68)``
-    (:data:`INDISTINGUISHABLE`), with ``s²`` the kept fit's residual variance and ``n`` the
-    number of parameters, and it lies more than :data:`DISTINCT` of some parameter's scale
-    from the kept end and from every earlier such end. False for the kept end itself."""
+    """Whether this is another minimum that the rows cannot tell from the kept one
+    (:data:`INDISTINGUISHABLE`): a converged end whose sum of squared residuals ``S``
+    exceeds the kept one's ``Ŝ`` by at most ``n s² F(0.68; n, m - n)``, with ``s² = Ŝ/(m -
+    n)``, ``n`` parameters and ``m`` rows, so that it lies inside the kept fit's 68 %
+    likelihood region (Bates and Watts, *Nonlinear Regression Analysis and Its
+    Applications*, 1988, Section 6.1; Beale 1960), and that lies more than :data:`DISTINCT`
+    Jacobian steps from the kept end and from every cheaper such end in some parameter.
+    False for the kept end itself. Like the region, it takes the model to be right: the
+    residual variance holds the model's misfit as well as the rows' scatter."""
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready."""
@@ -807,17 +830,18 @@ class Descent:
             "values": list(self.values),
             "rms_residual": self.rms_residual,
             "evaluations": self.evaluations,
+            "converged": self.converged,
             "indistinguishable": self.indistinguishable,
         }
 
 
-#: The confidence of the joint region within which two ends of a multi-start fit are taken
-#: as minima the rows cannot tell apart (:attr:`Descent.indistinguishable`).
+#: The confidence of the likelihood region within which another end of a multi-start fit
+#: is a minimum the rows cannot tell from the kept one (:attr:`Descent.indistinguishable`).
 INDISTINGUISHABLE = 0.68
-#: How far apart (a fraction of a parameter's scale, its start or 5 % of its bounds) two
-#: ends must lie in some parameter to be two minima rather than one (the descents stop at a
-#: relative step of 1e-4).
-DISTINCT = 0.01
+#: How many of the Jacobian's forward-difference steps two ends must lie apart in some
+#: parameter to be two minima rather than one: the steps (2 % of a parameter's scale) limit
+#: how closely a descent finds its minimum, and ends of one basin scatter by about a step.
+DISTINCT = 5.0
 
 
 @dataclass(frozen=True)
@@ -940,6 +964,8 @@ def fit(
     local minimum.
     """
     check_start(names, start, bounds)
+    if screen == 0 and starts != 1:
+        raise InputError("--starts", starts, "1 without --screen (the starts are screened points)")
     if not 1 <= starts <= max(screen, 1):
         raise InputError("--starts", starts, f"1 to the number of screened points ({screen})")
     fixed = dict(fixed or {})
@@ -985,11 +1011,17 @@ def fit(
         )
 
     origins = [x0]
+    shortfall = ""
     if screen > 0:
         candidates = screening_points(low, high, screen)
         costs = np.array([float(np.sum(residuals(c) ** 2)) for c in candidates])
         order = [int(i) for i in np.argsort(costs, kind="stable") if np.isfinite(costs[i])]
         origins += [candidates[i] for i in order[:starts]]  # a failed point is no start
+        if len(order) < starts:
+            shortfall = (
+                f"only {len(order)} of {screen} screened points could be evaluated: "
+                f"{len(order)} descents from them instead of {starts}"
+            )
     ends = [descend(origin) for origin in origins]
     kept = min(range(len(ends)), key=lambda i: float(ends[i].cost))
     result, x0 = ends[kept], origins[kept]
@@ -1011,27 +1043,38 @@ def fit(
                 f"{name} ended on a bound ({x[index]:.4g}; bounds {low[index]:g}-{high[index]:g}):"
                 " its uncertainty is not meaningful; the data push it past the bound"
             )
+    if shortfall:
+        warnings.append(shortfall)
     squares = float(final @ final)
-    variance = squares / (final.size - x.size) if final.size > x.size else 0.0
-    margin = variance * float(scipy.stats.chi2.ppf(INDISTINGUISHABLE, x.size))
+    dof = final.size - x.size
+    margin = (
+        x.size * squares / dof * float(scipy.stats.f.ppf(INDISTINGUISHABLE, x.size, dof))
+        if dof > 0
+        else 0.0
+    )
+    separation = DISTINCT * relative_step * scale
     minima = [x]
-    descents = []
-    for origin, end in zip(origins, ends, strict=True):
-        there = np.asarray(end.x, dtype=float)
-        other = 2.0 * float(end.cost) - squares <= margin and all(
-            np.any(np.abs(there - m) > DISTINCT * scale) for m in minima
-        )
-        if other:
+    flagged = set()
+    for index in sorted(range(len(ends)), key=lambda i: float(ends[i].cost)):
+        there = np.asarray(ends[index].x, dtype=float)
+        if (
+            ends[index].status > 0
+            and 2.0 * float(ends[index].cost) - squares <= margin
+            and all(np.any(np.abs(there - m) > separation) for m in minima)
+        ):
             minima.append(there)
-        descents.append(
-            Descent(
-                start=tuple(float(v) for v in origin),
-                values=tuple(float(v) for v in there),
-                rms_residual=float(np.sqrt(np.mean(np.asarray(end.fun) ** 2))),
-                evaluations=int(end.nfev),
-                indistinguishable=other,
-            )
+            flagged.add(index)
+    descents = tuple(
+        Descent(
+            start=tuple(float(v) for v in origin),
+            values=tuple(float(v) for v in end.x),
+            rms_residual=float(np.sqrt(np.mean(np.asarray(end.fun) ** 2))),
+            evaluations=int(end.nfev),
+            converged=bool(end.status > 0),
+            indistinguishable=index in flagged,
         )
+        for index, (origin, end) in enumerate(zip(origins, ends, strict=True))
+    )
     return Fit(
         names=tuple(names),
         start=tuple(float(v) for v in x0),
@@ -1046,7 +1089,7 @@ def fit(
         warnings=tuple(warnings),
         steps=tuple(float(relative_step * v) for v in scale),
         on_bound=tuple(bounded),
-        descents=tuple(descents),
+        descents=descents,
     )
 
 
@@ -1200,18 +1243,25 @@ def _json_errors(predictions: Sequence[Prediction]) -> dict[str, dict[str, float
 
 @dataclass(frozen=True)
 class Alternative:
-    """The predicted rows of a calibration at another minimum of its fit that the fitted
-    rows cannot tell from the kept one (:attr:`Fit.alternatives`): how far the prediction
-    depends on which minimum the descent found."""
+    """The predicted rows of a calibration at another minimum that its fitted rows cannot
+    tell from the kept one (:attr:`Fit.alternatives`): how far the prediction depends on
+    which minimum the descent found."""
 
-    descent: Descent
+    parameters: Mapping[str, float]
+    """The values that differ from the kept calibration's: its fitted parameters at the
+    other minimum (and, in protocol (b), the values carried over from another minimum of
+    the first fit)."""
+    rms_residual: float
+    """On the calibration's fitted rows."""
     predicted: tuple[Prediction, ...]
+    origin: str = "another minimum of this fit"
 
-    def as_dict(self, names: Sequence[str]) -> dict[str, object]:
+    def as_dict(self) -> dict[str, object]:
         """JSON-ready."""
         return {
-            "parameters": dict(zip(names, self.descent.values, strict=True)),
-            "rms_residual": self.descent.rms_residual,
+            "origin": self.origin,
+            "parameters": dict(self.parameters),
+            "rms_residual": self.rms_residual,
             "predicted": [p.as_dict() for p in self.predicted],
             "mae_predicted_percent": _json_errors(self.predicted),
         }
@@ -1237,7 +1287,7 @@ class Calibration:
             "predicted": [p.as_dict() for p in self.predicted],
             "mae_fitted_on_percent": _json_errors(self.fitted_on),
             "mae_predicted_percent": _json_errors(self.predicted),
-            "alternatives": [a.as_dict(self.fitted.names) for a in self.alternatives],
+            "alternatives": [a.as_dict() for a in self.alternatives],
         }
 
 
@@ -1301,18 +1351,16 @@ def calibrate(
         )
 
     predicted = rows(predict_rows, prediction_errors)
-    alternatives = tuple(
-        Alternative(
-            descent,
-            tuple(
-                replace(p, after=model.value(p.row, values), after_standard_error=math.nan)
-                for p in predicted
-            ),
+    alternatives = []
+    for descent in fitted.alternatives:
+        other = dict(zip(fitted.names, descent.values, strict=True))
+        values = first | other
+        again = tuple(
+            replace(p, after=model.value(p.row, values), after_standard_error=math.nan)
+            for p in predicted
         )
-        for descent in fitted.alternatives
-        for values in [first | dict(zip(fitted.names, descent.values, strict=True))]
-    )
-    return Calibration(name, fitted, rows(fit_rows, False), predicted, alternatives)
+        alternatives.append(Alternative(other, descent.rms_residual, again))
+    return Calibration(name, fitted, rows(fit_rows, False), predicted, tuple(alternatives))
 
 
 #: The quantities the validation protocol fits.
@@ -1411,48 +1459,16 @@ def validation_protocol(
                     (50,),
                 )
         elif case == "b":
-            own = [n for n, row in TRANSFER_REFIT.items() if n in names and row in quantities]
-            own_rows = measured_rows(("s2",), static) + measured_rows(
-                ("s2",), [q for q in dynamic if q == "trough"], SPEEDS
-            )
-            predict_rows = measured_rows(("s2",), ("dlf", "ddf"), SPEEDS)
-            if progress is not None:
-                progress("protocol (b) fit S3")
-            first = calibrate(
+            results += _transfer(
                 model,
                 names,
-                measured_rows(("s3",), dynamic, SPEEDS) + measured_rows(("s3",), static),
-                () if own else predict_rows,
+                quantities,
                 start,
                 bounds,
-                "(b) fit S3 10, 30, 50 mph" + ("" if own else "; predict S2"),
-                max_evaluations,
-                before=before,
-                screen=screen,
-                starts=starts,
+                before,
+                progress,
+                {"max_evaluations": max_evaluations, "screen": screen, "starts": starts},
             )
-            results.append(first)
-            if own:
-                if progress is not None:
-                    progress("protocol (b), S2's static rows and rigid-body movement")
-                transferred = defaults() | dict(start or {}) | first.fitted.parameters
-                results.append(
-                    calibrate(
-                        model,
-                        own,
-                        own_rows,
-                        predict_rows,
-                        transferred,
-                        bounds,
-                        f"(b) predict S2: S3's fit, {', '.join(own)} from S2's own static "
-                        "rows and troughs",
-                        max_evaluations,
-                        before=before,
-                        screen=screen,
-                        starts=starts,
-                        prediction_errors=False,
-                    )
-                )
         elif case == "c":
             for bridge in ("s3", "s2"):
                 for left_out in SPEEDS:
@@ -1467,6 +1483,89 @@ def validation_protocol(
         else:
             raise InputError("--protocol", case, "a, b or c")
     return results
+
+
+def _transfer(
+    model: TrestleModel,
+    names: Sequence[str],
+    quantities: Sequence[str],
+    start: Mapping[str, float],
+    bounds: Mapping[str, tuple[float, float]] | None,
+    before: Mapping[str, float],
+    progress: Callable[[str], None] | None,
+    descent: Mapping[str, int],
+) -> list[Calibration]:
+    """Protocol (b) (:func:`validation_protocol`): the fit on S3, then, when S2 measured some
+    of ``names`` (:data:`TRANSFER_REFIT`), their refit to S2's own rows and the prediction
+    of S2. The refit runs from each other minimum of S3's fit as well, and its predictions
+    there join the prediction's ``alternatives``: the choice among S3's minima is carried
+    into S2's. ``descent`` holds :func:`calibrate`'s ``max_evaluations``, ``screen`` and
+    ``starts``."""
+    dynamic = [q for q in quantities if q not in CRAWL_QUANTITIES]
+    static = [q for q in quantities if q in CRAWL_QUANTITIES]
+    own = [n for n, row in TRANSFER_REFIT.items() if n in names and row in quantities]
+    own_rows = measured_rows(("s2",), static) + measured_rows(
+        ("s2",), [q for q in dynamic if q == "trough"], SPEEDS
+    )
+    predict_rows = measured_rows(("s2",), ("dlf", "ddf"), SPEEDS)
+    most, screen, starts = descent["max_evaluations"], descent["screen"], descent["starts"]
+    if progress is not None:
+        progress("protocol (b) fit S3")
+    first = calibrate(
+        model,
+        names,
+        measured_rows(("s3",), dynamic, SPEEDS) + measured_rows(("s3",), static),
+        () if own else predict_rows,
+        start,
+        bounds,
+        "(b) fit S3 10, 30, 50 mph" + ("" if own else "; predict S2"),
+        most,
+        before=before,
+        screen=screen,
+        starts=starts,
+    )
+    if not own:
+        return [first]
+
+    def refit(carried: Mapping[str, float]) -> Calibration:
+        return calibrate(
+            model,
+            own,
+            own_rows,
+            predict_rows,
+            defaults() | dict(start) | dict(carried),
+            bounds,
+            f"(b) predict S2: S3's fit, {', '.join(own)} from S2's own static rows and troughs",
+            most,
+            before=before,
+            screen=screen,
+            starts=starts,
+            prediction_errors=False,
+        )
+
+    if progress is not None:
+        progress("protocol (b), S2's static rows and rigid-body movement")
+    transfer = refit(first.fitted.parameters)
+    others: list[Alternative] = []
+    origin = "S2's refit from another minimum of S3's fit"
+    for other in first.alternatives:
+        if progress is not None:
+            progress("protocol (b), S2's refit from another minimum of S3's fit")
+        carried = {k: v for k, v in other.parameters.items() if k not in own}
+        again = refit(first.fitted.parameters | dict(other.parameters))
+        others.append(
+            Alternative(
+                carried | again.fitted.parameters,
+                again.fitted.rms_residual,
+                again.predicted,
+                origin,
+            )
+        )
+        others += [
+            Alternative(carried | dict(a.parameters), a.rms_residual, a.predicted, origin)
+            for a in again.alternatives
+        ]
+    return [first, replace(transfer, alternatives=transfer.alternatives + tuple(others))]
 
 
 def pooled(calibrations: Sequence[Calibration], prefix: str) -> dict[str, dict[str, float]]:
@@ -1502,8 +1601,12 @@ def minima_range(
             key = f"{BRIDGES[p.row.bridge].label} {p.row.table}"
             count[key] = count.get(key, 0) + 1
         for key in sums[0]:
-            low[key] = low.get(key, 0.0) + min(t[key] for t in sums)
-            high[key] = high.get(key, 0.0) + max(t[key] for t in sums)
+            # NaN (a model run that failed) wherever it is, not dropped by min/max's order
+            found = [t.get(key, math.nan) for t in sums]
+            low[key] = low.get(key, 0.0) + min(found)
+            high[key] = high.get(key, 0.0) + max(found)
+            if any(math.isnan(v) for v in found):
+                low[key] = high[key] = math.nan
     return {key: (low[key] / count[key], high[key] / count[key]) for key in sorted(low)}
 
 
