@@ -602,7 +602,7 @@ def test_multi_start_reports_the_minima_the_rows_cannot_tell_apart(
 
 def test_several_starts_descend_from_the_best_screened_points() -> None:
     """``starts`` = 3: descents from the start and from the three best of eight screened
-    points; ends that coincide (within 1 % of the scale) are one minimum, reported once."""
+    points; ends that coincide (within five Jacobian steps) are one minimum, reported once."""
     well, data = _tilted_well(0.001)
     result = fit(
         well, data, ["a"], {"a": 1.2}, {"a": (-2.0, 2.0)}, relative_step=1e-4, screen=8, starts=3
