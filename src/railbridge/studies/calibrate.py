@@ -44,6 +44,7 @@ import json
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from importlib import metadata
 from pathlib import Path
 from typing import Literal
 
@@ -505,12 +506,22 @@ def entry_states(values: Mapping[str, float]) -> tuple[VehicleState, ...]:
     return tuple(VehicleState(pitch=-scale * pitch) for pitch in LISTING_INITIAL_PITCH)
 
 
+#: The libraries whose versions a stored model run depends on besides railbridge's own files.
+COMPUTED_WITH = ("numpy", "scipy", "numba")
+
+
 @functools.cache
 def model_revision() -> str:
     """A digest of every file of the installed railbridge package (its code, presets and
-    tables; not its caches): a stored model run is reused only by the same code and data."""
+    tables; not its caches) and of the versions of :data:`COMPUTED_WITH`: a stored model
+    run is reused only by the same code, data and numerical libraries."""
     root = Path(__file__).resolve().parents[1]
     digest = hashlib.sha256()
+    for library in COMPUTED_WITH:
+        try:
+            digest.update(f"{library} {metadata.version(library)}\n".encode())
+        except metadata.PackageNotFoundError:
+            digest.update(f"{library} absent\n".encode())
     for path in sorted(root.rglob("*")):
         if path.is_file() and "__pycache__" not in path.parts:
             digest.update(path.relative_to(root).as_posix().encode())
