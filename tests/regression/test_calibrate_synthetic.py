@@ -8,6 +8,16 @@ keeps the band narrow enough to be a test). The fit from the preset values must 
 truth within three of its reported standard errors (a 3-sigma band of a linearised fit), and
 those errors must be small enough to say something (under 30 % of the value). Δt = 2 ms keeps
 the test short: the truth and the fit use the same model, so the discretisation cancels.
+
+The model's DLF is read as the shear-load circuit reads it (a wheel's force over a few inches
+at midspan, :func:`~railbridge.results.factors.circuit_load_factors`), which depends on the
+span's damping less than the largest force within a quarter span did (S3 at 50 mph, EI 0.85,
+fixity 0.4, damping 0.1 to 0.6 of the measured ratio: 1.029 to 1.021 against 1.114 to
+1.056). With all three parameters free the single descent from the preset then stops in a
+second minimum (damping 0.115, EI 0.816, fixity 0.536; rms 0.016 against the truth's 0.004,
+with a ridge of 0.0185 between them on the straight line), so that case is fitted as the
+protocol's multi-start is (:func:`~railbridge.studies.calibrate.fit` with ``screen`` and
+``starts``), which keeps the descent of least residual.
 """
 
 from __future__ import annotations
@@ -42,6 +52,8 @@ def assert_recovered(
     truths: dict[str, float],
     rows: list[Row],
     start: dict[str, float] | None = None,
+    screen: int = 0,
+    starts: int = 1,
 ) -> None:
     """Fit ``truths``' parameters from the preset (or ``start``) to ``rows`` made with
     ``truths`` plus the seeded noise; each must come back within 3 of its standard errors,
@@ -51,7 +63,9 @@ def assert_recovered(
         Measured(row, model.value(row, truths) * (1.0 + 0.005 * rng.standard_normal()), np.nan)
         for row in rows
     ]
-    fitted = calibrate(model, tuple(truths), data, [], start, max_evaluations=20).fitted
+    fitted = calibrate(
+        model, tuple(truths), data, [], start, max_evaluations=20, screen=screen, starts=starts
+    ).fitted
     for name, truth in truths.items():
         index = fitted.names.index(name)
         error = fitted.standard_errors[index]
@@ -59,11 +73,17 @@ def assert_recovered(
         assert abs(fitted.values[index] - truth) < 3.0 * error, fitted.as_dict()
 
 
-@pytest.mark.parametrize("truths", TRUTHS, ids=lambda t: "-".join(t))
+@pytest.mark.parametrize("truths", TRUTHS[:2], ids=lambda t: "-".join(t))
 def test_known_parameters_are_recovered_within_their_uncertainty(
     model: TrestleModel, truths: dict[str, float]
 ) -> None:
     assert_recovered(model, truths, ROWS)
+
+
+def test_three_parameters_are_recovered_by_the_multi_start(model: TrestleModel) -> None:
+    """Damping, EI and fixity together, from the preset and from the two best of eight
+    screened points (module docstring: the single descent stops in a second minimum)."""
+    assert_recovered(model, TRUTHS[2], ROWS, screen=8, starts=2)
 
 
 def test_bent_play_and_stiffness_are_recovered(model: TrestleModel) -> None:

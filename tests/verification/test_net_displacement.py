@@ -20,6 +20,7 @@ from railbridge.assembly.vehicles import vehicle_blocks
 from railbridge.model.loads import moving_forces
 from railbridge.results.crossing import Crossing
 from railbridge.results.factors import (
+    circuit_load_factors,
     midspan_load_factors,
     net_displacement,
     passing,
@@ -143,3 +144,48 @@ def test_the_net_ddf_of_a_static_crossing_is_one() -> None:
     first, second = net_ddf(run, 5.25)
     assert first == pytest.approx(1.0, abs=1e-4)
     assert np.isnan(second)
+
+
+def test_a_circuit_reads_the_triangle_weighted_mean_of_a_wheel_force(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A shear-load circuit at midspan reads each wheel's force averaged over its triangular
+    influence zone with the weight ``h²`` (the amplitude of the best-fitting triangle). For a
+    force that varies along the span as ``P_i (1 + ε_i cos(2π (x - x_m) / λ))`` that
+    amplitude is, in closed form, ``P_i (1 + ε_i C)`` with ``C = 6 (κ - sin κ) / κ³``,
+    ``κ = 2π w / λ`` and ``w`` the zone's half-width (``∫₀¹ (1-u)² cos κu du =
+    2 (κ - sin κ) / κ³`` over ``∫₀¹ (1-u)² du = 1/3``). With a 10 cm zone sampled every
+    millimetre the sum is the integral to about 1e-5, and the force's 3.3 Hz is far below
+    the 60 Hz filter's cutoff (its gain there is 1 to 1e-9, its start-up transient far from
+    midspan), so the DLF is held to 1e-4. The quarter-span DLF of
+    :func:`midspan_load_factors` is the crest, ``1 + ε``."""
+    run = two_forces_static(3.0, 1e-3)
+    wavelength, half_width = 0.3, 0.1
+    wheels = run.system.wheels
+    # per wheel (rails 1, 2, 1, 2): the second axle is the larger on rail 1, the first on 2
+    amplitude = np.array([0.2, 0.5, 0.35, 0.1])
+    midspan = 0.5 * LENGTH
+
+    def force(self: Crossing) -> np.ndarray:
+        positions = self.system.wheels.positions(self.time, self.speed)
+        shape = np.cos(2.0 * np.pi * (positions - midspan) / wavelength)
+        return self.system.wheels.static_load * (1.0 + amplitude * shape)
+
+    monkeypatch.setattr(Crossing, "contact_force", force)
+    kappa = 2.0 * np.pi * half_width / wavelength
+    mean = 6.0 * (kappa - np.sin(kappa)) / kappa**3
+    assert list(wheels.rail) == [1, 2, 1, 2]
+    read = circuit_load_factors(run, 0, half_width)
+    assert read == pytest.approx((1.0 + 0.35 * mean, 1.0 + 0.5 * mean), abs=1e-4)
+    assert midspan_load_factors(run, 0) == pytest.approx((1.35, 1.5), abs=1e-4)
+    # A zone shorter than a step's travel reads each wheel at the instant nearest midspan
+    # (at most half a millimetre off it: cos(2π 0.5 mm / λ) = 1 - 5e-5).
+    assert circuit_load_factors(run, 0, 1e-6) == pytest.approx((1.35, 1.5), abs=1e-4)
+
+
+def test_a_circuit_zone_must_be_a_positive_length() -> None:
+    """The zone's half-width is checked, with the field named."""
+    from railbridge.errors import InputError
+
+    with pytest.raises(InputError, match="half_width"):
+        circuit_load_factors(two_forces_static(3.0, 1e-2), 0, 0.0)

@@ -20,6 +20,7 @@ largest load it carries (:meth:`~railbridge.results.crossing.Crossing.section_hi
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 
@@ -27,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from railbridge.assembly.structure import influence_line, static_sections
+from railbridge.errors import InputError
 from railbridge.model.crossing import CONTACT_LAWS, Section
 from railbridge.results.crossing import DEFAULT_CUTOFF, FILTER, Crossing, Separation, lowpass
 
@@ -334,6 +336,45 @@ def midspan_load_factors(
     filtered = lowpass(crossing.contact_force(), crossing.time_step, cutoff)
     _, factors = _wheel_loads(crossing, midspan, structure.spans[span], positions, filtered)
     return factors[0], factors[1]
+
+
+def circuit_load_factors(
+    crossing: Crossing, span: int, half_width: float, cutoff: float = DEFAULT_CUTOFF
+) -> tuple[float, float]:
+    """The DLF per rail read by a shear-load circuit at the midspan of ``span`` (0-based), as
+    ``railbridge field reduce`` reads a record's load channel.
+
+    A circuit sees a wheel only within ``half_width`` (m) of it, through a triangular
+    influence zone (Section 3.4.1: "a few inches either side", "only a sample of short
+    duration is provided from each passing wheel"), and the reduction takes each wheel's load
+    as the amplitude of the best-fitting triangle. For a model wheel whose filtered contact
+    force is ``F(t)`` that amplitude is ``Σ F h² / Σ h²`` over the instants the wheel is in
+    the zone, ``h = 1 - |x - x_m| / half_width`` the triangle; the DLF is the largest over the
+    rail's wheels of that load over the wheel's static load (NaN for a rail no wheel
+    crosses). A wheel whose passage falls
+    between two time steps (a zone shorter than one step's travel) is read at the instant
+    nearest midspan. :func:`midspan_load_factors` is the largest force within a quarter span
+    instead, which also counts the oscillation peaks a circuit never sees.
+    """
+    if not (np.isfinite(half_width) and half_width > 0.0):
+        raise InputError("half_width", half_width, "a positive length in m")
+    structure = crossing.system.structure.structure
+    supports = structure.support_positions
+    midspan = 0.5 * (supports[span] + supports[span + 1])
+    wheels = crossing.system.wheels
+    positions = wheels.positions(crossing.time, crossing.speed)
+    filtered = lowpass(crossing.contact_force(), crossing.time_step, cutoff)
+    offset = np.abs(positions - midspan)
+    weight = np.clip(1.0 - offset / half_width, 0.0, None) ** 2
+    nearest = np.argmin(offset, axis=0)
+    columns = np.arange(positions.shape[1])
+    empty = weight.sum(axis=0) == 0.0
+    weight[nearest[empty], columns[empty]] = 1.0
+    crossed = (positions.min(axis=0) <= midspan) & (positions.max(axis=0) >= midspan)
+    loads = (weight * filtered).sum(axis=0) / weight.sum(axis=0)
+    ratio = np.where(crossed, loads / wheels.static_load, -np.inf)
+    first, second = (float(np.max(ratio[wheels.rail == rail], initial=-np.inf)) for rail in (1, 2))
+    return (first if first > -np.inf else math.nan), (second if second > -np.inf else math.nan)
 
 
 def _ratio(dynamic: float, static: float) -> float:

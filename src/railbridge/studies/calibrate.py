@@ -22,8 +22,11 @@ of 5.7A / 5.8A), and so are the thesis's own predicted ratios beside them; NaN e
 channel that did not work) are left out. The model's numbers are reduced as the measurements
 were: its DDF is the net displacement at midspan (the peak less the least value while the
 train passes over midspan, Section 5.1.3) over the same of its quasi-static history
-(:func:`net_ddf`); its DLF is that of :func:`railbridge.results.factors.summarise` at the
-measured span's midspan (:func:`~railbridge.results.factors.midspan_load_factors`); its
+(:func:`net_ddf`); its DLF is what a shear-load circuit at the measured span's midspan
+reads (:func:`~railbridge.results.factors.circuit_load_factors`: each wheel's filtered
+contact force averaged over the circuit's few-inch triangular influence zone, Section 3.4.1,
+as ``field reduce`` reads a record), not the largest force within a quarter span that
+:func:`railbridge.results.factors.summarise` reports; its
 rigid-body movement is the largest quasi-static mean settlement of the measured span's two
 bents under train 2's static wheel loads (:func:`rigid_body_movement`), and its crawl peak
 the largest quasi-static midspan displacement (:func:`crawl_peak`).
@@ -56,6 +59,7 @@ from numpy.typing import NDArray
 from railbridge.assembly.structure import build_structure, influence_line, static_sections
 from railbridge.assembly.wheels import wheel_table
 from railbridge.errors import InputError
+from railbridge.field.records import CIRCUIT_HALF_WIDTH
 from railbridge.field.reduce import ReducedRecord, read_reduction
 from railbridge.io.units import KIP
 from railbridge.model import THESIS_GRAVITY
@@ -69,7 +73,7 @@ from railbridge.profiles.irregularity import Irregularity, RandomTrack
 from railbridge.profiles.track import TrackProfile
 from railbridge.results.crossing import Crossing
 from railbridge.results.factors import (
-    midspan_load_factors,
+    circuit_load_factors,
     net_displacement,
     passing,
     quasi_static_deflections,
@@ -620,7 +624,7 @@ class TrestleModel:
         index = BRIDGES[bridge].span
         supports = structure.support_positions
         midspan = 0.5 * (supports[index] + supports[index + 1])
-        dlf = midspan_load_factors(crossing, index)
+        dlf = circuit_load_factors(crossing, index, CIRCUIT_HALF_WIDTH)
         ddf, troughs = net_factors(crossing, midspan)
         self.runs += 1
         if self.progress is not None:
