@@ -329,13 +329,20 @@ def midspan_load_factors(
 ) -> tuple[float, float]:
     """The DLF per rail at the midspan of ``span`` (0-based), as :func:`summarise` gives it,
     without the rest of the summary."""
-    structure = crossing.system.structure.structure
-    supports = structure.support_positions
+    midspan, positions, filtered = _midspan_forces(crossing, span, cutoff)
+    length = crossing.system.structure.structure.spans[span]
+    _, factors = _wheel_loads(crossing, midspan, length, positions, filtered)
+    return factors[0], factors[1]
+
+
+def _midspan_forces(crossing: Crossing, span: int, cutoff: float) -> tuple[float, Array, Array]:
+    """The midspan of ``span`` (0-based), the wheels' positions and their filtered contact
+    forces at every instant."""
+    supports = crossing.system.structure.structure.support_positions
     midspan = 0.5 * (supports[span] + supports[span + 1])
     positions = crossing.system.wheels.positions(crossing.time, crossing.speed)
     filtered = lowpass(crossing.contact_force(), crossing.time_step, cutoff)
-    _, factors = _wheel_loads(crossing, midspan, structure.spans[span], positions, filtered)
-    return factors[0], factors[1]
+    return float(midspan), positions, filtered
 
 
 def circuit_load_factors(
@@ -351,19 +358,15 @@ def circuit_load_factors(
     force is ``F(t)`` that amplitude is ``Σ F h² / Σ h²`` over the instants the wheel is in
     the zone, ``h = 1 - |x - x_m| / half_width`` the triangle; the DLF is the largest over the
     rail's wheels of that load over the wheel's static load (NaN for a rail no wheel
-    crosses). A wheel whose passage falls
-    between two time steps (a zone shorter than one step's travel) is read at the instant
-    nearest midspan. :func:`midspan_load_factors` is the largest force within a quarter span
-    instead, which also counts the oscillation peaks a circuit never sees.
+    crosses). A wheel whose passage falls between two time steps (a zone shorter than one
+    step's travel) is read at the instant nearest midspan. :func:`midspan_load_factors` is
+    the largest force within a quarter span instead, which also counts the oscillation peaks
+    a circuit never sees.
     """
     if not (np.isfinite(half_width) and half_width > 0.0):
         raise InputError("half_width", half_width, "a positive length in m")
-    structure = crossing.system.structure.structure
-    supports = structure.support_positions
-    midspan = 0.5 * (supports[span] + supports[span + 1])
+    midspan, positions, filtered = _midspan_forces(crossing, span, cutoff)
     wheels = crossing.system.wheels
-    positions = wheels.positions(crossing.time, crossing.speed)
-    filtered = lowpass(crossing.contact_force(), crossing.time_step, cutoff)
     offset = np.abs(positions - midspan)
     weight = np.clip(1.0 - offset / half_width, 0.0, None) ** 2
     nearest = np.argmin(offset, axis=0)
@@ -372,9 +375,12 @@ def circuit_load_factors(
     weight[nearest[empty], columns[empty]] = 1.0
     crossed = (positions.min(axis=0) <= midspan) & (positions.max(axis=0) >= midspan)
     loads = (weight * filtered).sum(axis=0) / weight.sum(axis=0)
-    ratio = np.where(crossed, loads / wheels.static_load, -np.inf)
-    first, second = (float(np.max(ratio[wheels.rail == rail], initial=-np.inf)) for rail in (1, 2))
-    return (first if first > -np.inf else math.nan), (second if second > -np.inf else math.nan)
+    ratio = loads / wheels.static_load
+    first, second = (ratio[crossed & (wheels.rail == rail)] for rail in (1, 2))
+    return (
+        float(first.max()) if first.size else math.nan,
+        float(second.max()) if second.size else math.nan,
+    )
 
 
 def _ratio(dynamic: float, static: float) -> float:
