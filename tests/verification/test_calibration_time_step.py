@@ -4,13 +4,13 @@ The validation protocol of ``railbridge field calibrate`` runs the trestle model
 Δt = 1 ms (:class:`~railbridge.studies.calibrate.ModelOptions`). Its predictions were run
 again at the fitted parameters with Δt halved three times (docs/calibration.md, "Time
 step"): the worst predicted row, S2's 50 mph DDF at the (a) fit, moves by 0.014 from 1 ms to
-0.125 ms and by 0.0035 from 0.5 ms, and no table's mean absolute error by more than 1.2
+0.125 ms and by 0.0034 from 0.5 ms, and no table's mean absolute error by more than 1.2
 points. Here that row and its DLF are run at the (a) S2 fit (the parameters to the three
 decimals docs/calibration.md prints) and checked against the finest step, which stands for
-the converged value (the 0.25 ms run is within 0.0015 of it):
+the converged value (the 0.25 ms run is within 0.0016 of it):
 
 - the DDF at 1 ms within 0.02 (the docs' 0.014 with a margin for the rounded parameters;
-  measured 0.013): the protocol's step is good to two points of a factor;
+  measured 0.0135): the protocol's step is good to two points of a factor;
 - the DDF at 0.5 ms within 0.006 (measured 0.0035): halving the step cuts the error by
   about four, as the second order of the crossing's integrator (generalized-α, ρ∞ = 0.8;
   Chung and Hulbert 1993) says it should, where a first-order error (a seat's law
