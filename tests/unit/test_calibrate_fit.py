@@ -647,7 +647,9 @@ def test_a_calibration_predicts_its_rows_at_the_other_minima_too() -> None:
             return d
         return 1.0 + ((d - 2.0) ** 2 - 1.0) ** 2 + 0.001 * (d - 1.0) ** 2
 
-    model = SimpleNamespace(value=value, options=SimpleNamespace(model="pile"))
+    # no time step enters the stand-in: at half the step it is itself
+    model = SimpleNamespace(value=value, options=SimpleNamespace(model="pile", time_step=1e-3))
+    model.at_time_step = lambda step: model
     data = [Measured(r, 1.0 + 0.05 * (-1) ** i, np.nan) for i, r in enumerate(ROWS)]
     result = calibrate(
         model,  # type: ignore[arg-type]
@@ -670,6 +672,9 @@ def test_a_calibration_predicts_its_rows_at_the_other_minima_too() -> None:
     low, high = minima_range([result], "(c) S2")["S2 5.7A"]
     errors = sorted(100.0 * abs(v / 1.5 - 1.0) for v in (kept, other))  # ~33 and ~100 %
     assert (low, high) == pytest.approx(errors, rel=1e-12)
+    # the step check runs the predicted row again and finds it unmoved: no warning
+    assert result.step_check is not None and result.step_check.largest_change == 0.0
+    assert result.warnings == result.fitted.warnings
     assert result.as_dict()["alternatives"][0]["rms_residual"] > 0.0
 
 

@@ -24,7 +24,14 @@ from __future__ import annotations
 
 import pytest
 
-from railbridge.studies.calibrate import ModelOptions, TrestleModel
+from railbridge.studies.calibrate import (
+    STEP_CHECK_TOLERANCE,
+    ModelOptions,
+    Prediction,
+    Row,
+    TrestleModel,
+    step_check,
+)
 
 #: (a) S2's single-descent fit on 10 and 30 mph (docs/calibration.md, fitted parameters).
 FIT_A_S2 = {
@@ -55,3 +62,45 @@ def test_the_predicted_factors_converge_with_the_time_step(
     bounds = (ddf_bound, ddf_bound, dlf_bound, dlf_bound)
     for index, name in enumerate(("DDF left", "DDF right", "DLF left", "DLF right")):
         assert abs(factors[step][index] - converged[index]) < bounds[index], (name, factors)
+
+
+#: (a) S2's end of least residual in the 1 ms multi-start (docs/calibration.md, "The time
+#: step"): weakly damped (0.067 of the measured ratio) and stiff (EI 2.14). Its 50 mph DLF
+#: is 1.224 and 1.236 at 1 ms, 1.178 and 1.189 at 0.5 ms, and settles near 1.115 only below
+#: 0.1 ms (1.119 and 1.117 at 0.0625 and 0.03125 ms on the left rail).
+WEAKLY_DAMPED_A_S2 = {
+    "bent_stiffness": 0.609,
+    "bent_play": 1.7215,
+    "damping": 0.0672,
+    "chord_ei": 2.1428,
+    "fixity": 0.5081,
+}
+
+
+def _predicted_at(model: TrestleModel, values: dict[str, float]) -> list[Prediction]:
+    """S2's 50 mph DLF and DDF rows with the model's values at ``values`` as *after*."""
+    rows = [Row("s2", q, side, 50) for q in ("dlf", "ddf") for side in ("left", "right")]
+    return [Prediction(r, 1.0, 1.0, 1.0, model.value(r, values)) for r in rows]
+
+
+def test_the_calibration_warns_when_halving_the_step_moves_its_predictions() -> None:
+    """The step check (:func:`~railbridge.studies.calibrate.step_check`) of a calibration at
+    1 ms: at the weakly damped end the DLF moves by 3.8 % when the step is halved (1.236 to
+    1.189 on the right rail), above the 1 % tolerance, and the calibration says so; at the
+    single descent's end (damping 0.204) every row moves by less than 1 % (the DDF by 0.8 %,
+    1.195 to 1.205), and it does not."""
+    model = TrestleModel(ModelOptions(time_step=1e-3))
+    weak = step_check(model, _predicted_at(model, WEAKLY_DAMPED_A_S2), WEAKLY_DAMPED_A_S2)
+    assert weak is not None and weak.time_step == pytest.approx(5e-4)
+    assert 0.03 < weak.largest_change < 0.05, weak
+    assert weak.row == "S2 DLF right 50 mph"
+    assert "0.5 ms" in weak.warning() and "S2 DLF right 50 mph" in weak.warning()
+    single = step_check(model, _predicted_at(model, FIT_A_S2), FIT_A_S2)
+    assert single is not None and single.largest_change < STEP_CHECK_TOLERANCE, single
+
+
+def test_a_calibration_of_static_rows_has_no_step_check() -> None:
+    """The crawl and calibration rows are static states, which no time step enters."""
+    model = TrestleModel(ModelOptions(time_step=1e-3))
+    rows = [Prediction(Row("s2", "peak", "left", 1), 1.0, 1.0, 1.0, 1.0)]
+    assert step_check(model, rows, FIT_A_S2) is None

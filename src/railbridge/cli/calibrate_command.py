@@ -501,7 +501,7 @@ def print_calibration(result: Any) -> None:
                 for j in range(i + 1, len(fitted.names))
             )
         )
-    for line in fitted.warnings:
+    for line in result.warnings:
         print(f"railbridge: warning: {line}", file=sys.stderr)
     for alternative in result.alternatives:
         print(

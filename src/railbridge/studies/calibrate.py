@@ -552,8 +552,8 @@ class TrestleModel:
     """The evaluations read from ``store``, by the text of their key."""
 
     def __post_init__(self) -> None:
-        if self.store is None or not self.store.exists():
-            return
+        if self.store is None or not self.store.exists() or self.stored:
+            return  # no store, or its runs already read (:meth:`at_time_step`)
         revision = model_revision()
         text = self.store.read_text(encoding="utf-8")
         for line in text.splitlines():
@@ -566,6 +566,13 @@ class TrestleModel:
         if text and not text.endswith("\n"):  # end the cut line: the next run starts its own
             with self.store.open("a", encoding="utf-8") as stream:
                 stream.write("\n")
+
+    def at_time_step(self, time_step: float) -> TrestleModel:
+        """The same model run at ``time_step``, sharing this one's cache and store (the
+        options are part of every key, so the runs of the two steps do not mix)."""
+        return replace(
+            self, options=replace(self.options, time_step=time_step), runs=0, stored=self.stored
+        )
 
     def _remembered(
         self, key: tuple[object, ...], compute: Callable[[], tuple[float, ...]]
@@ -1292,6 +1299,16 @@ class Calibration:
     predicted: tuple[Prediction, ...]
     alternatives: tuple[Alternative, ...] = ()
     """The predicted rows at each of the fit's other indistinguishable minima."""
+    step_check: StepCheck | None = None
+    """The predicted rows run again at half the time step (None: no row depends on it)."""
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """The fit's warnings, and the step check's when the predictions move with it."""
+        check = self.step_check
+        if check is None or check.largest_change <= STEP_CHECK_TOLERANCE:
+            return self.fitted.warnings
+        return (*self.fitted.warnings, check.warning())
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready."""
@@ -1303,7 +1320,61 @@ class Calibration:
             "mae_fitted_on_percent": _json_errors(self.fitted_on),
             "mae_predicted_percent": _json_errors(self.predicted),
             "alternatives": [a.as_dict() for a in self.alternatives],
+            "step_check": None if self.step_check is None else self.step_check.as_dict(),
+            "warnings": list(self.warnings),
         }
+
+
+#: The relative change of a predicted row, with the time step halved, above which the
+#: calibration warns that the step is too coarse at the fitted parameters: one point of a
+#: DLF or DDF (docs/calibration.md, "The time step": 0.014 at 1 ms at the protocol's single
+#: descents, 0.05-0.11 at its weakly damped minima).
+STEP_CHECK_TOLERANCE = 0.01
+
+#: The quantities whose model values come from a crossing, and so depend on its time step.
+DYNAMIC_QUANTITIES = ("dlf", "ddf", "trough")
+
+
+@dataclass(frozen=True)
+class StepCheck:
+    """A calibration's predicted rows at its fitted values run again at half the time step:
+    the largest relative change of a row, and which (a second-order integrator's error at
+    the full step is about 4/3 of it)."""
+
+    time_step: float
+    """The halved step (s)."""
+    largest_change: float
+    row: str
+
+    def warning(self) -> str:
+        """What the calibration says when the change is above :data:`STEP_CHECK_TOLERANCE`."""
+        return (
+            f"the predictions move by {100 * self.largest_change:.1f} % ({self.row}) with the "
+            f"time step halved to {1e3 * self.time_step:g} ms: the step is too coarse at the "
+            f"fitted values; run again with a smaller --time-step"
+        )
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready."""
+        return {
+            "time_step_s": self.time_step,
+            "largest_relative_change": self.largest_change,
+            "row": self.row,
+        }
+
+
+def step_check(
+    model: TrestleModel, predicted: Sequence[Prediction], values: Mapping[str, float]
+) -> StepCheck | None:
+    """The predicted rows that come from a crossing, at ``values``, with ``model``'s time step
+    halved: the largest relative change (None when no predicted row depends on the step)."""
+    rows = [p for p in predicted if p.row.quantity in DYNAMIC_QUANTITIES]
+    if not rows:
+        return None
+    half = model.at_time_step(0.5 * model.options.time_step)
+    changes = [abs(half.value(p.row, values) / p.after - 1.0) for p in rows]
+    worst = int(np.argmax(changes))
+    return StepCheck(half.options.time_step, changes[worst], rows[worst].row.label())
 
 
 def calibrate(
@@ -1375,7 +1446,14 @@ def calibrate(
             for p in predicted
         )
         alternatives.append(Alternative(other, descent.rms_residual, again))
-    return Calibration(name, fitted, rows(fit_rows, False), predicted, tuple(alternatives))
+    return Calibration(
+        name,
+        fitted,
+        rows(fit_rows, False),
+        predicted,
+        tuple(alternatives),
+        step_check(model, predicted, after),
+    )
 
 
 #: The quantities the validation protocol fits.
