@@ -678,6 +678,54 @@ def test_a_calibration_predicts_its_rows_at_the_other_minima_too() -> None:
     assert result.as_dict()["alternatives"][0]["rms_residual"] > 0.0
 
 
+@pytest.mark.parametrize(("moved", "warned"), [(1.02, True), (1.005, False), (math.nan, False)])
+def test_a_calibration_warns_when_its_predictions_move_with_half_the_step(
+    moved: float, warned: bool
+) -> None:
+    """A stand-in whose values at half the time step are ``moved`` times its own: a 2 %
+    change is above the 1 % tolerance (``STEP_CHECK_TOLERANCE``) and the calibration warns,
+    naming the row and the halved step, in ``warnings`` and in its JSON, not among the fit's
+    own; 0.5 % is not; a row with no value at the half step (NaN) is left out of the check,
+    which then has nothing to compare."""
+    from types import SimpleNamespace
+
+    from railbridge.studies.calibrate import STEP_CHECK_TOLERANCE, calibrate
+
+    predicted_row = Row("s2", "ddf", "left", 50)
+
+    def value(row: Row, values: Mapping[str, float]) -> float:
+        return 1.0 + 0.1 * values["damping"]
+
+    model = SimpleNamespace(value=value, options=SimpleNamespace(model="pile", time_step=1e-3))
+    half = SimpleNamespace(
+        value=lambda row, values: moved * value(row, values),
+        options=SimpleNamespace(model="pile", time_step=5e-4),
+    )
+    model.at_time_step = lambda step: half
+    data = [Measured(r, 1.1, np.nan) for r in ROWS]
+    result = calibrate(
+        model,  # type: ignore[arg-type]
+        ["damping"],
+        data,
+        [Measured(predicted_row, 1.2, 1.1)],
+        start={"damping": 1.0},
+        bounds={"damping": (0.05, 4.0)},
+    )
+    text = "with the time step halved to 0.5 ms"
+    if math.isnan(moved):
+        assert result.step_check is None
+    else:
+        assert result.step_check is not None
+        assert result.step_check.largest_change == pytest.approx(moved - 1.0, rel=1e-9)
+        assert (result.step_check.largest_change > STEP_CHECK_TOLERANCE) is warned
+    said = [w for w in result.warnings if text in w]
+    assert len(said) == int(warned)
+    assert all(text not in w for w in result.fitted.warnings)
+    assert result.as_dict()["warnings"] == list(result.warnings)
+    if warned:
+        assert said[0].startswith("the predictions move by 2.0 % (S2 DDF left 50 mph)")
+
+
 def test_a_stored_run_is_read_back_instead_of_computed(tmp_path: Path) -> None:
     """``TrestleModel(store=...)`` appends each evaluation to a JSON-lines file and a new
     model on the same file reads it back bit for bit instead of computing it (the resume of

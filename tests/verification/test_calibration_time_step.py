@@ -2,8 +2,8 @@
 
 The validation protocol of ``railbridge field calibrate`` runs the trestle model at
 Δt = 1 ms (:class:`~railbridge.studies.calibrate.ModelOptions`). Its predictions were run
-again at the fitted parameters with Δt halved three times (docs/calibration.md, "Time
-step"): the worst predicted row, S2's 50 mph DDF at the (a) fit, moves by 0.014 from 1 ms to
+again at the fitted parameters with Δt halved three times (docs/calibration.md, "The
+time step"): the worst predicted row, S2's 50 mph DDF at the (a) fit, moves by 0.014 from 1 ms to
 0.125 ms and by 0.0034 from 0.5 ms, and no table's mean absolute error by more than 1.2
 points. Here that row and its DLF are run at the (a) S2 fit (the parameters to the three
 decimals docs/calibration.md prints) and checked against the finest step, which stands for

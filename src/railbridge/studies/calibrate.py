@@ -41,6 +41,7 @@ is raised when two parameters correlate beyond :data:`CORRELATION_LIMIT` or the 
 
 from __future__ import annotations
 
+import copy
 import functools
 import hashlib
 import json
@@ -552,8 +553,8 @@ class TrestleModel:
     """The evaluations read from ``store``, by the text of their key."""
 
     def __post_init__(self) -> None:
-        if self.store is None or not self.store.exists() or self.stored:
-            return  # no store, or its runs already read (:meth:`at_time_step`)
+        if self.store is None or not self.store.exists():
+            return
         revision = model_revision()
         text = self.store.read_text(encoding="utf-8")
         for line in text.splitlines():
@@ -568,11 +569,16 @@ class TrestleModel:
                 stream.write("\n")
 
     def at_time_step(self, time_step: float) -> TrestleModel:
-        """The same model run at ``time_step``, sharing this one's cache and store (the
-        options are part of every key, so the runs of the two steps do not mix)."""
-        return replace(
-            self, options=replace(self.options, time_step=time_step), runs=0, stored=self.stored
-        )
+        """The same model run at ``time_step``, sharing this one's cache, store and the runs
+        read from it (the options are part of every key, so the runs of the two steps do not
+        mix); its progress lines say the step."""
+        twin = copy.copy(self)  # shallow: the cache and the stored runs are shared
+        twin.options = replace(self.options, time_step=time_step)
+        twin.runs = 0
+        progress = self.progress
+        if progress is not None:
+            twin.progress = lambda line: progress(f"at {1e3 * time_step:g} ms, {line}")
+        return twin
 
     def _remembered(
         self, key: tuple[object, ...], compute: Callable[[], tuple[float, ...]]
@@ -1325,14 +1331,18 @@ class Calibration:
         }
 
 
-#: The relative change of a predicted row, with the time step halved, above which the
-#: calibration warns that the step is too coarse at the fitted parameters: one point of a
-#: DLF or DDF (docs/calibration.md, "The time step": 0.014 at 1 ms at the protocol's single
-#: descents, 0.05-0.11 at its weakly damped minima).
+#: The relative change of a predicted DLF or DDF with the time step halved above which the
+#: calibration warns that the step is too coarse at the fitted values: 1 % of the row's
+#: value, about 0.012 of a factor of 1.2. It bounds the change, not the error: with a
+#: second-order integrator the error at the full step is about 4/3 of the change, and where
+#: the change is not yet in that regime (a weakly damped fit) passing says less
+#: (docs/calibration.md, "The time step").
 STEP_CHECK_TOLERANCE = 0.01
 
-#: The quantities whose model values come from a crossing, and so depend on its time step.
-DYNAMIC_QUANTITIES = ("dlf", "ddf", "trough")
+#: The predicted quantities the step check runs again: the dynamic factors, which come from
+#: a crossing (the crawl and calibration rows are static states; a trough, in metres and
+#: often near zero, has no relative change to speak of).
+STEP_CHECKED = ("dlf", "ddf")
 
 
 @dataclass(frozen=True)
@@ -1366,15 +1376,23 @@ class StepCheck:
 def step_check(
     model: TrestleModel, predicted: Sequence[Prediction], values: Mapping[str, float]
 ) -> StepCheck | None:
-    """The predicted rows that come from a crossing, at ``values``, with ``model``'s time step
-    halved: the largest relative change (None when no predicted row depends on the step)."""
-    rows = [p for p in predicted if p.row.quantity in DYNAMIC_QUANTITIES]
+    """The predicted DLF and DDF rows at ``values`` with ``model``'s time step halved: the
+    largest relative change and its row. None when no row has a value at both steps (no
+    such row predicted, or none with a finite, nonzero value: a rail no wheel crosses)."""
+    rows = [
+        p
+        for p in predicted
+        if p.row.quantity in STEP_CHECKED and math.isfinite(p.after) and p.after
+    ]
     if not rows:
         return None
     half = model.at_time_step(0.5 * model.options.time_step)
     changes = [abs(half.value(p.row, values) / p.after - 1.0) for p in rows]
-    worst = int(np.argmax(changes))
-    return StepCheck(half.options.time_step, changes[worst], rows[worst].row.label())
+    finite = [(c, p) for c, p in zip(changes, rows, strict=True) if math.isfinite(c)]
+    if not finite:
+        return None
+    change, worst = max(finite, key=lambda pair: pair[0])
+    return StepCheck(half.options.time_step, change, worst.row.label())
 
 
 def calibrate(
@@ -1390,6 +1408,7 @@ def calibrate(
     screen: int = 0,
     prediction_errors: bool = True,
     starts: int = 1,
+    check_step: bool = True,
 ) -> Calibration:
     """Fit ``names`` to ``fit_rows`` with ``model``, then predict ``predict_rows`` with the
     fitted values (the parameters are the same scales on each bridge's preset, so a fit on
@@ -1400,7 +1419,8 @@ def calibrate(
     a standard error: for parameters carried over from another fit, whose uncertainty the
     fit here does not hold. ``screen`` and ``starts`` are :func:`fit`'s; the predicted rows
     are also given at each other minimum the fitted rows cannot tell from the kept one
-    (``alternatives``)."""
+    (``alternatives``), and, with ``check_step``, run again at half the time step at the
+    kept one (:func:`step_check`)."""
     check_parameters(names, model.options.model)
     first = defaults() | dict(start or {})
     reference = first if before is None else defaults() | dict(before)
@@ -1452,7 +1472,7 @@ def calibrate(
         rows(fit_rows, False),
         predicted,
         tuple(alternatives),
-        step_check(model, predicted, after),
+        step_check(model, predicted, after) if check_step else None,
     )
 
 
@@ -1620,7 +1640,7 @@ def _transfer(
     if not own:
         return [first]
 
-    def refit(carried: Mapping[str, float]) -> Calibration:
+    def refit(carried: Mapping[str, float], check_step: bool = True) -> Calibration:
         return calibrate(
             model,
             own,
@@ -1634,6 +1654,7 @@ def _transfer(
             screen=screen,
             starts=starts,
             prediction_errors=False,
+            check_step=check_step,
         )
 
     if progress is not None:
@@ -1645,7 +1666,8 @@ def _transfer(
         if progress is not None:
             progress("protocol (b), S2's refit from another minimum of S3's fit")
         carried = {k: v for k, v in other.parameters.items() if k not in own}
-        again = refit(first.fitted.parameters | dict(other.parameters))
+        # only its predictions join the alternatives: no step check of its own
+        again = refit(first.fitted.parameters | dict(other.parameters), check_step=False)
         others.append(
             Alternative(
                 carried | again.fitted.parameters,
