@@ -17,6 +17,7 @@ import pytest
 
 from railbridge.errors import InputError
 from railbridge.studies.calibrate import (
+    Calibration,
     Measured,
     Prediction,
     Row,
@@ -630,6 +631,25 @@ def test_starts_beyond_the_screened_points_are_refused(screen: int, starts: int)
         fit(well, data, ["a"], {"a": 1.2}, {"a": (-2.0, 2.0)}, screen=screen, starts=starts)
 
 
+def _damping_fit(
+    model: object, data: list[Measured], predicted: Measured, start: float, screen: int = 0
+) -> Calibration:
+    """``calibrate`` of ``damping`` alone on a stand-in ``model``, from ``start``, within
+    0.05-4, predicting the one row ``predicted``."""
+    from railbridge.studies.calibrate import calibrate
+
+    return calibrate(
+        model,  # type: ignore[arg-type]
+        ["damping"],
+        data,
+        [predicted],
+        start={"damping": start},
+        bounds={"damping": (0.05, 4.0)},
+        name="(c) S2: stand-in",
+        screen=screen,
+    )
+
+
 def test_a_calibration_predicts_its_rows_at_the_other_minima_too() -> None:
     """``calibrate`` with a stand-in model: ``damping`` has two wells of nearly equal depth
     (d = 1 and d ≈ 3) in the fitted rows, and the predicted row is ``damping`` itself, so the
@@ -637,7 +657,7 @@ def test_a_calibration_predicts_its_rows_at_the_other_minima_too() -> None:
     errors against a measured 1.5 (|1/1.5 - 1| and |3/1.5 - 1|: ~33 and ~100 %)."""
     from types import SimpleNamespace
 
-    from railbridge.studies.calibrate import calibrate, minima_range
+    from railbridge.studies.calibrate import minima_range
 
     predicted_row = Row("s2", "dlf", "left", 50)
 
@@ -651,16 +671,7 @@ def test_a_calibration_predicts_its_rows_at_the_other_minima_too() -> None:
     model = SimpleNamespace(value=value, options=SimpleNamespace(model="pile", time_step=1e-3))
     model.at_time_step = lambda step: model
     data = [Measured(r, 1.0 + 0.05 * (-1) ** i, np.nan) for i, r in enumerate(ROWS)]
-    result = calibrate(
-        model,  # type: ignore[arg-type]
-        ["damping"],
-        data,
-        [Measured(predicted_row, 1.5, 1.9)],
-        start={"damping": 3.2},
-        bounds={"damping": (0.05, 4.0)},
-        name="(c) S2: stand-in",
-        screen=8,
-    )
+    result = _damping_fit(model, data, Measured(predicted_row, 1.5, 1.9), 3.2, screen=8)
     # The Jacobian's forward step (2 % of the scale, 0.064 here) leaves the ends a few
     # hundredths from the wells' bottoms: 0.05.
     kept = result.predicted[0].after
@@ -689,7 +700,7 @@ def test_a_calibration_warns_when_its_predictions_move_with_half_the_step(
     which then has nothing to compare."""
     from types import SimpleNamespace
 
-    from railbridge.studies.calibrate import STEP_CHECK_TOLERANCE, calibrate
+    from railbridge.studies.calibrate import STEP_CHECK_TOLERANCE
 
     predicted_row = Row("s2", "ddf", "left", 50)
 
@@ -703,14 +714,7 @@ def test_a_calibration_warns_when_its_predictions_move_with_half_the_step(
     )
     model.at_time_step = lambda step: half
     data = [Measured(r, 1.1, np.nan) for r in ROWS]
-    result = calibrate(
-        model,  # type: ignore[arg-type]
-        ["damping"],
-        data,
-        [Measured(predicted_row, 1.2, 1.1)],
-        start={"damping": 1.0},
-        bounds={"damping": (0.05, 4.0)},
-    )
+    result = _damping_fit(model, data, Measured(predicted_row, 1.2, 1.1), 1.0)
     text = "with the time step halved to 0.5 ms"
     if math.isnan(moved):
         assert result.step_check is None
