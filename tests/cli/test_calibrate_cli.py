@@ -132,6 +132,7 @@ def test_a_small_fit_reports_parameters_rows_and_errors(
     captured = capsys.readouterr()
     assert code == 0, captured.err
     document = json.loads(captured.out)
+    assert document["model"]["time_step_s"] == pytest.approx(2e-3)
     (calibration,) = document["calibrations"]
     assert calibration["name"] == "S3: fit 30 mph; predict S3 50 mph"
     (parameter,) = calibration["fit"]["parameters"]
@@ -326,7 +327,8 @@ def test_a_run_again_with_the_same_out_resumes_from_its_model_runs(
 ) -> None:
     """``--out`` keeps every model run in runs.jsonl; the same command again reads them all
     back (it builds no model) and gives the same document, to the last digit (the model is
-    deterministic and the descent replays). Static rows only, so the fit takes a second."""
+    deterministic and the descent replays), and the document records what the model was run
+    with. Static rows only, so the fit takes a second."""
     from railbridge.studies.calibrate import TrestleModel
 
     arguments = [
@@ -345,6 +347,20 @@ def test_a_run_again_with_the_same_out_resumes_from_its_model_runs(
     second = capsys.readouterr()
     assert second.out == first.out
     assert "earlier model runs from" in second.err
+    # the document says what the model was run with: no --time-step, the default step
+    from railbridge import __version__
+    from railbridge.studies.calibrate import DEFAULT_TIME_STEP, model_revision
+
+    assert json.loads(first.out)["model"] == {
+        "model": "pile",
+        "time_step_s": DEFAULT_TIME_STEP,
+        "seats": "held",
+        "irregularity_class": 6,
+        "irregularity_seed": 1,
+        "railbridge": __version__,
+        "revision": model_revision(),
+    }
+    assert DEFAULT_TIME_STEP == 5e-4
 
 
 def test_a_stopped_run_says_where_its_model_runs_are(

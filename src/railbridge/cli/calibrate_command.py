@@ -93,7 +93,11 @@ def register(actions: Any) -> None:
         default="1",
         help="seed of that irregularity's one realisation (default %(default)s)",
     )
-    calibrate.add_argument("--time-step", default="1 ms", help="time step (default %(default)s)")
+    calibrate.add_argument(
+        "--time-step",
+        default=None,
+        help="time step (default 0.5 ms: railbridge.studies.calibrate.DEFAULT_TIME_STEP)",
+    )
     calibrate.add_argument(
         "--max-evaluations", type=int, default=40, help="least-squares iterations at most"
     )
@@ -273,9 +277,11 @@ def handle_calibrate(arguments: argparse.Namespace) -> int:
 
 def _calibrate(arguments: argparse.Namespace) -> int:
     """Check every option, then fit (or run the protocol) and print the report."""
+    from railbridge import __version__
     from railbridge.cli.paths import output_directory
     from railbridge.io.units import to_si
     from railbridge.studies.calibrate import (
+        DEFAULT_TIME_STEP,
         SPEEDS,
         ModelOptions,
         TrestleModel,
@@ -285,6 +291,7 @@ def _calibrate(arguments: argparse.Namespace) -> int:
         defaults,
         measured_rows,
         minima_range,
+        model_revision,
         parse_speeds,
         pooled,
         reduced_rows,
@@ -292,7 +299,11 @@ def _calibrate(arguments: argparse.Namespace) -> int:
     )
     from railbridge.studies.calibrate_parameters import CRAWL_QUANTITIES, PARAMETERS, QUANTITIES
 
-    step = to_si("--time-step", arguments.time_step, "time")
+    step = (
+        DEFAULT_TIME_STEP
+        if arguments.time_step is None
+        else to_si("--time-step", arguments.time_step, "time")
+    )
     if not (math.isfinite(step) and 0.0 < step <= 5e-3):
         raise InputError("--time-step", arguments.time_step, "a time step from 0 to 5 ms")
     if arguments.max_evaluations < 1:
@@ -426,7 +437,11 @@ def _calibrate(arguments: argparse.Namespace) -> int:
                 starts=starts_count,
             )
         ]
-    document: dict[str, Any] = {"calibrations": [r.as_dict() for r in results]}
+    document: dict[str, Any] = {
+        "model": model.options.as_dict()
+        | {"railbridge": __version__, "revision": model_revision()},
+        "calibrations": [r.as_dict() for r in results],
+    }
     if arguments.protocol is not None and "c" in cases:
         document["leave_one_speed_out_percent"] = {
             bridge: pooled(results, f"(c) {bridge}") for bridge in ("S2", "S3")

@@ -431,6 +431,12 @@ def parse_speeds(
 SEAT_KINDS = ("held", "elastic")
 
 
+#: The time step (s) the calibration runs the model at unless told otherwise: the step at
+#: which the validation protocol's fits pass the step check (:func:`step_check`; at 1 ms two
+#: of its one-descent fits move a predicted row by more than 1 % with the step halved).
+DEFAULT_TIME_STEP = 5e-4
+
+
 @dataclass(frozen=True)
 class ModelOptions:
     """How the model is run: the variant (:data:`MODELS`), the time step (s), the
@@ -439,7 +445,7 @@ class ModelOptions:
     play they take up (:data:`SEAT_KINDS`)."""
 
     model: ModelKind = "pile"
-    time_step: float = 1e-3
+    time_step: float = DEFAULT_TIME_STEP
     irregularity_class: int = 6
     irregularity_seed: int = 1
     seats: str = "held"
@@ -451,6 +457,16 @@ class ModelOptions:
             raise InputError("irregularity_class", self.irregularity_class, "an FRA class 1-6")
         if isinstance(self.irregularity_seed, bool) or not isinstance(self.irregularity_seed, int):
             raise InputError("irregularity_seed", self.irregularity_seed, "a whole number")
+
+    def as_dict(self) -> dict[str, object]:
+        """The options as a result file records them (the time step in s)."""
+        return {
+            "model": self.model,
+            "time_step_s": self.time_step,
+            "seats": self.seats,
+            "irregularity_class": self.irregularity_class,
+            "irregularity_seed": self.irregularity_seed,
+        }
 
 
 #: The wavelengths (m) of the irregularity the ``irregularity`` parameter scales: from the
