@@ -47,7 +47,7 @@ import hashlib
 import json
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
 from importlib import metadata
 from pathlib import Path
 from typing import Literal
@@ -459,14 +459,11 @@ class ModelOptions:
             raise InputError("irregularity_seed", self.irregularity_seed, "a whole number")
 
     def as_dict(self) -> dict[str, object]:
-        """The options as a result file records them (the time step in s)."""
-        return {
-            "model": self.model,
-            "time_step_s": self.time_step,
-            "seats": self.seats,
-            "irregularity_class": self.irregularity_class,
-            "irregularity_seed": self.irregularity_seed,
-        }
+        """The options as a result file records them, every field (the time step in s, as
+        ``time_step_s``)."""
+        recorded = asdict(self)
+        recorded["time_step_s"] = recorded.pop("time_step")
+        return recorded
 
 
 #: The wavelengths (m) of the irregularity the ``irregularity`` parameter scales: from the
