@@ -146,6 +146,14 @@ def test_a_small_fit_reports_parameters_rows_and_errors(
     assert all(p["after_standard_error"] > 0.0 for p in calibration["predicted"])
     assert all(p["after_standard_error"] is None for p in calibration["fitted_on"])
     assert set(calibration["mae_predicted_percent"]) == {"S3 5.7A", "S3 5.8A"}
+    # the predicted rows' covariance, whose diagonal is their squared standard errors, and
+    # the standard error of each table's MAE it implies
+    covariance = calibration["prediction_covariance"]
+    assert [covariance[i][i] for i in range(4)] == pytest.approx(
+        [p["after_standard_error"] ** 2 for p in calibration["predicted"]], rel=1e-9
+    )
+    spread = calibration["mae_predicted_standard_error_percent"]
+    assert set(spread) == {"S3 5.7A", "S3 5.8A"} and all(v > 0.0 for v in spread.values())
     assert (tmp_path / "out" / "calibration.json").is_file()
     assert (tmp_path / "out" / "predictions.csv").read_text().count("\n") == 2 + 4 + 1
 

@@ -813,3 +813,128 @@ def test_protocol_b_refits_s2_from_every_other_minimum_of_s3s_fit(
     ]
     low, high = module.minima_range(results, "(b)")["S2 5.8A"]
     assert (low, high) == pytest.approx((0.0, 100.0 * (1.0 - 1.2 / 1.5)))  # 1.5 and 1.2
+
+
+# A two-step fit of closed forms, as protocol (b) fits S3 and then S2: ``damping`` (c) is
+# fitted with ``bent_stiffness`` (a) to S3's rows, ``a + c s``, and carried into the fit of
+# ``chord_ei`` (b) to S2's rows, ``b u + c v``, which predicts ``b w + c z``. Linear in the
+# parameters, so the delta method is exact but for the noise in each fit's ``s²``.
+FIRST_ROWS = [Row("s3", r.quantity, r.side, r.speed) for r in ROWS]
+SECOND_ROWS = ROWS
+TARGET = Row("s2", "dlf", "left", 50)
+U = {r: 1.0 + SPEED[r] for r in SECOND_ROWS}
+V = {r: 0.5 - SPEED[r] for r in SECOND_ROWS}
+W, Z = 1.2, 0.8
+
+
+def _two_step_value(row: Row, values: Mapping[str, float]) -> float:
+    if row == TARGET:
+        return W * values["chord_ei"] + Z * values["damping"]
+    if row.bridge == "s3":
+        return values["bent_stiffness"] + values["damping"] * SPEED[replace(row, bridge="s2")]
+    return values["chord_ei"] * U[row] + values["damping"] * V[row]
+
+
+def _two_step(
+    rng: np.random.Generator, first_noise: float, second_noise: float
+) -> tuple[Calibration, Calibration]:
+    from types import SimpleNamespace
+
+    from railbridge.studies.calibrate import calibrate, defaults
+
+    truth = defaults() | {"bent_stiffness": 1.0, "damping": 1.0, "chord_ei": 1.0}
+    model = SimpleNamespace(value=_two_step_value, options=SimpleNamespace(model="pile"))
+
+    def rows(chosen: list[Row], noise: float) -> list[Measured]:
+        return [
+            Measured(r, _two_step_value(r, truth) * (1 + noise * rng.standard_normal()), np.nan)
+            for r in chosen
+        ]
+
+    bounds = {"bent_stiffness": (0.1, 5.0), "damping": (0.05, 5.0), "chord_ei": (0.3, 3.0)}
+    first = calibrate(
+        model,  # type: ignore[arg-type]
+        ["bent_stiffness", "damping"],
+        rows(FIRST_ROWS, first_noise),
+        [],
+        start=truth,
+        bounds=bounds,
+        check_step=False,
+    )
+    second = calibrate(
+        model,  # type: ignore[arg-type]
+        ["chord_ei"],
+        rows(SECOND_ROWS, second_noise),
+        [Measured(TARGET, 2.0, np.nan)],
+        start=truth | first.fitted.parameters,
+        bounds=bounds,
+        check_step=False,
+        carried_from=first.fitted,
+    )
+    return first, second
+
+
+def test_carried_parameters_give_the_two_step_covariance_in_closed_form() -> None:
+    """The prediction's variance of the two-step fit is ``w² C_b + (z + w db/dc)² C_c``:
+    the refit's own (``C_b = s₂²/ΣJ²``, ``J = u/m``) and the carried ``c``'s (S3's
+    variance of it), the second through the prediction directly and through the refit, which
+    ``c`` moves by ``db/dc = -ΣJK/ΣJ²`` (``K = v/m``). A linear model's forward differences
+    are exact to rounding: 1e-6."""
+    first, second = _two_step(np.random.default_rng(3), 0.03, 0.01)
+    measured = np.array([d.measured for d in second.fitted_on])
+    jacobian = np.array([U[r] for r in SECOND_ROWS]) / measured
+    carried = np.array([V[r] for r in SECOND_ROWS]) / measured
+    residuals = np.array(second.fitted.residuals)
+    own = float(residuals @ residuals) / (len(SECOND_ROWS) - 1) / float(jacobian @ jacobian)
+    assert second.fitted.standard_errors[0] ** 2 == pytest.approx(own, rel=1e-6)
+    moved = -float(jacobian @ carried) / float(jacobian @ jacobian)
+    c_variance = first.fitted.standard_errors[first.fitted.names.index("damping")] ** 2
+    expected = W**2 * own + (Z + W * moved) ** 2 * c_variance
+    assert second.prediction_covariance[0][0] == pytest.approx(expected, rel=1e-6)
+    assert second.predicted[0].after_standard_error == pytest.approx(math.sqrt(expected))
+
+
+def test_carried_parameters_make_the_errors_match_the_two_step_scatter() -> None:
+    """Monte Carlo: 400 two-step fits with fresh noise in both steps (3 % on S3's rows, 1 %
+    on S2's). The mean reported standard error of the prediction must match the scatter of
+    the predictions within 15 % (the sampling error of a 400-sample standard deviation, about
+    4 %, and the bias of the mean of square roots of ``s²`` at four and five degrees of
+    freedom, about 5 %). The refit's own share alone, the error a fit that ignored the
+    carried covariance would report, is below 0.6 of the scatter here: the check can fail."""
+    rng = np.random.default_rng(17)
+    predicted, errors, own = [], [], []
+    for _ in range(400):
+        _, second = _two_step(rng, 0.03, 0.01)
+        predicted.append(second.predicted[0].after)
+        errors.append(second.predicted[0].after_standard_error)
+        own.append(W * second.fitted.standard_errors[0])
+    scatter = float(np.std(predicted, ddof=1))
+    assert float(np.mean(errors)) == pytest.approx(scatter, rel=0.15)
+    assert float(np.mean(own)) < 0.6 * scatter
+
+
+def test_mae_standard_errors_carry_the_rows_correlation() -> None:
+    """The MAE's standard error is the delta method's ``100 sqrt(gᵀPg)/n`` with ``g`` the
+    rows' ``sign(y/m - 1)/m``: for two rows of standard errors 0.02 and 0.04 on measured 1
+    and 2 (relative 2 % each), over-predicted, it is 2 % when their errors correlate fully
+    and 2/√2 % when they are independent; a row under-predicted reverses its sign, so that
+    a full correlation then cancels. A covariance of another shape gives NaN."""
+    from railbridge.studies.calibrate import mae_standard_errors
+
+    def rows(after: tuple[float, float]) -> list[Prediction]:
+        return [
+            Prediction(Row("s2", "ddf", "left", 50), 1.0, np.nan, np.nan, after[0]),
+            Prediction(Row("s2", "ddf", "right", 50), 2.0, np.nan, np.nan, after[1]),
+        ]
+
+    def matrix(correlation: float) -> np.ndarray:
+        sigma = np.array([0.02, 0.04])
+        return np.array([[1.0, correlation], [correlation, 1.0]]) * np.outer(sigma, sigma)
+
+    over = rows((1.1, 2.2))
+    assert mae_standard_errors(over, matrix(1.0))["S2 5.8A"] == pytest.approx(2.0)
+    assert mae_standard_errors(over, matrix(0.0))["S2 5.8A"] == pytest.approx(2.0 / math.sqrt(2))
+    assert mae_standard_errors(rows((1.1, 1.8)), matrix(1.0))["S2 5.8A"] == pytest.approx(
+        0.0, abs=1e-12
+    )
+    assert math.isnan(mae_standard_errors(over, ())["S2 5.8A"])

@@ -543,10 +543,13 @@ def print_calibration(result: Any) -> None:
                 f"  {'':{len(title) + 1}s} {p.row.label() + unit:24s} {scale * p.measured:9.4f} "
                 f"{scale * p.thesis:8.4f} {scale * p.before:8.4f} {scale * p.after:8.4f}{error}"
             )
+        spread = result.mae_standard_errors if title == "predicted rows" else {}
         for table, mae in mean_absolute_errors(rows).items():
+            error = spread.get(table, math.nan)
             print(
                 f"  {title} MAE (%) {table:9s} thesis {mae['thesis']:6.2f}  railbridge "
                 f"before {mae['before']:6.2f}  after {mae['after']:6.2f}"
+                + ("" if math.isnan(error) else f" +/- {error:.2f}")
             )
 
 

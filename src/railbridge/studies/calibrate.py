@@ -1201,8 +1201,8 @@ class Prediction:
     before: float
     after: float
     after_standard_error: float = math.nan
-    """The standard error of ``after`` that the fitted parameters' covariance implies
-    (:func:`prediction_error`; NaN where the covariance is not estimated)."""
+    """The standard error of ``after`` that the fitted (and carried) parameters' covariance
+    implies (:func:`prediction_covariance`; NaN where the covariance is not estimated)."""
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready (NaN as None)."""
@@ -1222,19 +1222,10 @@ class Prediction:
         }
 
 
-def prediction_error(
-    evaluate: Callable[[Mapping[str, float]], float],
-    fitted: Fit,
-    values: Mapping[str, float],
-    bounds: Mapping[str, tuple[float, float]],
-) -> float:
-    """The standard error of ``evaluate(values)`` propagated from ``fitted``'s covariance by
-    the delta method, ``σ² = gᵀ C g``, with ``g`` the forward-difference gradient in the
-    fitted parameters (the fit's own Jacobian steps, inward from an upper bound). NaN if
-    the covariance is not estimated, if a parameter ended on a bound (its uncertainty means
-    nothing there) or if the row or a step of it is not finite. Like the parameters' own
-    errors it is linearised at the minimum the fit found, and it leaves out the scatter of
-    the rows about the model."""
+def parameter_covariance(fitted: Fit) -> Array | None:
+    """The fitted parameters' covariance ``diag(σ) R diag(σ)`` from their standard errors and
+    correlation, or None where it means nothing: not estimated (NaN), or a parameter ended on
+    a bound."""
     errors = np.array(fitted.standard_errors, dtype=float)
     correlation = np.array(fitted.correlation, dtype=float)
     if (
@@ -1243,18 +1234,107 @@ def prediction_error(
         or len(fitted.steps) != errors.size
         or not (np.all(np.isfinite(errors)) and np.all(np.isfinite(correlation)))
     ):
-        return math.nan
-    covariance_matrix = correlation * np.outer(errors, errors)
-    base = evaluate(values)
-    gradient = np.zeros(errors.size)
-    for index, (name, step) in enumerate(zip(fitted.names, fitted.steps, strict=True)):
+        return None
+    return np.asarray(correlation * np.outer(errors, errors), dtype=float)
+
+
+def forward_gradient(
+    evaluate: Callable[[Mapping[str, float]], Sequence[float] | Array],
+    values: Mapping[str, float],
+    names: Sequence[str],
+    steps: Sequence[float],
+    bounds: Mapping[str, tuple[float, float]],
+) -> Array:
+    """The forward-difference Jacobian (outputs × ``names``) of ``evaluate`` at ``values``,
+    each parameter stepped by its ``steps`` (a fit's own Jacobian steps), inward from an upper
+    bound, as :func:`fit` differentiates."""
+    base = np.asarray(evaluate(values), dtype=float)
+    columns = [np.zeros(base.size)]
+    for name, step in zip(names, steps, strict=True):
         here = values[name]
         there = here + step if here + step <= bounds[name][1] else here - step
-        gradient[index] = (evaluate(dict(values) | {name: there}) - base) / (there - here)
-    variance = float(gradient @ covariance_matrix @ gradient)
-    if not (math.isfinite(base) and math.isfinite(variance)):
-        return math.nan
-    return math.sqrt(max(0.0, variance))
+        shifted = np.asarray(evaluate(dict(values) | {name: there}), dtype=float)
+        columns.append((shifted - base) / (there - here))
+    return np.column_stack(columns)[:, 1:]
+
+
+@dataclass(frozen=True)
+class Carried:
+    """Parameters a fit carries over from an earlier one (protocol (b)): the earlier fit,
+    which of its parameters are carried, and the relative residuals of the later fit's rows
+    (:func:`fit`'s, ``model / measured - 1``), through which the carried values moved the
+    later fit's own parameters."""
+
+    fitted: Fit
+    names: tuple[str, ...]
+    residuals: Callable[[Mapping[str, float]], Array]
+    bounds: Mapping[str, tuple[float, float]]
+
+
+def prediction_covariance(
+    evaluate: Callable[[Mapping[str, float]], Sequence[float] | Array],
+    fitted: Fit,
+    values: Mapping[str, float],
+    bounds: Mapping[str, tuple[float, float]],
+    carried: Carried | None = None,
+) -> Array:
+    """The covariance of the rows ``evaluate(values)`` that ``fitted``'s parameters imply, by
+    the delta method: ``P = A C Aᵀ``, with ``A`` the rows' forward-difference gradient in the
+    fitted parameters (:func:`forward_gradient`) and ``C`` their covariance.
+
+    With ``carried`` the parameters ``θ₂`` of ``fitted`` were fitted with others, ``c``,
+    held at an earlier fit's values, whose covariance ``C_c`` the earlier fit estimated from
+    other, independent rows. The carried values reach the rows directly (``B = ∂y/∂c``) and
+    through the refit, which they moved by ``dθ₂/dc = -(J₂ᵀJ₂)⁻¹ J₂ᵀ K`` (the Gauss–Newton
+    form of the implicit function theorem at the refit's optimum, ``J₂`` and ``K`` the
+    refit's residuals' gradients in ``θ₂`` and ``c``), so that ``P = A C₂ Aᵀ + T C_c Tᵀ``
+    with ``T = B + A dθ₂/dc``: the two-step estimator's covariance when the two fits' rows
+    are independent (Murphy and Topel, *J. Bus. Econ. Stat.* 3, 370, 1985, their cross terms
+    vanishing).
+
+    NaN where it cannot be given: a covariance not estimated, a parameter on a bound, a row
+    or a step of it not finite. Like the parameters' errors it is linearised at the minimum
+    found and leaves out the scatter of the rows about the model."""
+    base = np.asarray(evaluate(values), dtype=float)
+    unknown = np.full((base.size, base.size), math.nan)
+    own = parameter_covariance(fitted)
+    if own is None:
+        return unknown
+    limits = dict(bounds) | (dict(carried.bounds) if carried is not None else {})
+    gradient = forward_gradient(evaluate, values, fitted.names, fitted.steps, limits)
+    result = gradient @ own @ gradient.T
+    if carried is not None:
+        earlier = parameter_covariance(carried.fitted)
+        if earlier is None:
+            return unknown
+        index = [carried.fitted.names.index(n) for n in carried.names]
+        steps = [carried.fitted.steps[i] for i in index]
+        direct = forward_gradient(evaluate, values, carried.names, steps, limits)
+        through = forward_gradient(carried.residuals, values, fitted.names, fitted.steps, limits)
+        moved = forward_gradient(carried.residuals, values, carried.names, steps, limits)
+        if not (np.all(np.isfinite(through)) and np.all(np.isfinite(moved))):
+            return unknown
+        response = -np.linalg.lstsq(through, moved, rcond=None)[0]
+        total = direct + gradient @ response
+        result = result + total @ earlier[np.ix_(index, index)] @ total.T
+    if not (np.all(np.isfinite(base)) and np.all(np.isfinite(result))):
+        return unknown
+    return np.asarray(result, dtype=float)
+
+
+def prediction_error(
+    evaluate: Callable[[Mapping[str, float]], float],
+    fitted: Fit,
+    values: Mapping[str, float],
+    bounds: Mapping[str, tuple[float, float]],
+    carried: Carried | None = None,
+) -> float:
+    """The standard error of the one row ``evaluate(values)``: the square root of
+    :func:`prediction_covariance` (NaN where that is)."""
+    variance = float(
+        prediction_covariance(lambda v: [evaluate(v)], fitted, values, bounds, carried)[0, 0]
+    )
+    return math.nan if math.isnan(variance) else math.sqrt(max(0.0, variance))
 
 
 def mean_absolute_errors(predictions: Sequence[Prediction]) -> dict[str, dict[str, float]]:
@@ -1271,6 +1351,36 @@ def mean_absolute_errors(predictions: Sequence[Prediction]) -> dict[str, dict[st
             )
             for which in ("thesis", "before", "after")
         }
+    return result
+
+
+def mae_standard_errors(
+    predictions: Sequence[Prediction], covariance: Array | Sequence[Sequence[float]]
+) -> dict[str, float]:
+    """Per bridge and table, as :func:`mean_absolute_errors` groups them, the standard error
+    (%) of the mean absolute relative error after calibration that the rows' covariance
+    implies (:func:`prediction_covariance`; the delta method, the gradient of ``|y/m - 1|``
+    being ``sign(y/m - 1)/m``). The rows of one fit share its parameters, so their errors
+    correlate, and the covariance, not the rows' standard errors, carries that. NaN where the
+    covariance is not given."""
+    matrix = np.asarray(covariance, dtype=float)
+    groups: dict[str, list[int]] = {}
+    for index, p in enumerate(predictions):
+        groups.setdefault(f"{BRIDGES[p.row.bridge].label} {p.row.table}", []).append(index)
+    result = {}
+    for key, members in sorted(groups.items()):
+        if matrix.shape != (len(predictions), len(predictions)):
+            result[key] = math.nan
+            continue
+        weights = np.array(
+            [
+                np.sign(predictions[i].after / predictions[i].measured - 1.0)
+                / predictions[i].measured
+                for i in members
+            ]
+        ) * (100.0 / len(members))
+        variance = float(weights @ matrix[np.ix_(members, members)] @ weights)
+        result[key] = math.sqrt(max(0.0, variance)) if math.isfinite(variance) else math.nan
     return result
 
 
@@ -1320,6 +1430,15 @@ class Calibration:
     """The predicted rows at each of the fit's other indistinguishable minima."""
     step_check: StepCheck | None = None
     """The predicted rows run again at half the time step (None: no row depends on it)."""
+    prediction_covariance: tuple[tuple[float, ...], ...] = ()
+    """The covariance of the predicted rows' *after* values that the fitted (and carried)
+    parameters imply (:func:`prediction_covariance`; empty where none is estimated)."""
+
+    @property
+    def mae_standard_errors(self) -> dict[str, float]:
+        """Per table, the standard error (%) of the predicted rows' mean absolute error after
+        calibration (:func:`mae_standard_errors`; NaN where no covariance is estimated)."""
+        return mae_standard_errors(self.predicted, self.prediction_covariance)
 
     @property
     def warnings(self) -> tuple[str, ...]:
@@ -1338,6 +1457,13 @@ class Calibration:
             "predicted": [p.as_dict() for p in self.predicted],
             "mae_fitted_on_percent": _json_errors(self.fitted_on),
             "mae_predicted_percent": _json_errors(self.predicted),
+            "mae_predicted_standard_error_percent": {
+                table: None if math.isnan(error) else error
+                for table, error in self.mae_standard_errors.items()
+            },
+            "prediction_covariance": [
+                [None if math.isnan(c) else c for c in line] for line in self.prediction_covariance
+            ],
             "alternatives": [a.as_dict() for a in self.alternatives],
             "step_check": None if self.step_check is None else self.step_check.as_dict(),
             "warnings": list(self.warnings),
@@ -1422,15 +1548,19 @@ def calibrate(
     prediction_errors: bool = True,
     starts: int = 1,
     check_step: bool = True,
+    carried_from: Fit | None = None,
 ) -> Calibration:
     """Fit ``names`` to ``fit_rows`` with ``model``, then predict ``predict_rows`` with the
     fitted values (the parameters are the same scales on each bridge's preset, so a fit on
     one bridge predicts the other changing only what its preset holds from its own
     measurements: spans, deck, calibration stiffness, bents sized to its rigid-body
     movement, damping). The *before* values of the rows are the model's at ``before``
-    (default: at the start). ``prediction_errors`` False leaves the predicted rows without
-    a standard error: for parameters carried over from another fit, whose uncertainty the
-    fit here does not hold. ``screen`` and ``starts`` are :func:`fit`'s; the predicted rows
+    (default: at the start). The predicted rows' standard errors and covariance are the
+    fitted parameters' (:func:`prediction_covariance`); with ``carried_from``, the fit whose
+    values ``start`` holds for the parameters not fitted here, its covariance is carried
+    into them too, directly and through this fit (protocol (b)). ``prediction_errors``
+    False leaves them out (and the model runs they take). ``screen`` and ``starts`` are
+    :func:`fit`'s; the predicted rows
     are also given at each other minimum the fitted rows cannot tell from the kept one
     (``alternatives``), and, with ``check_step``, run again at half the time step at the
     kept one (:func:`step_check`)."""
@@ -1451,10 +1581,7 @@ def calibrate(
     )
     after = first | fitted.parameters
 
-    def of_row(row: Row) -> Callable[[Mapping[str, float]], float]:
-        return lambda values: model.value(row, values)
-
-    def rows(data: Sequence[Measured], errors: bool) -> tuple[Prediction, ...]:
+    def rows(data: Sequence[Measured], errors: Array | None) -> tuple[Prediction, ...]:
         return tuple(
             Prediction(
                 d.row,
@@ -1462,14 +1589,34 @@ def calibrate(
                 d.thesis,
                 model.value(d.row, reference),
                 model.value(d.row, after),
-                prediction_error(of_row(d.row), fitted, after, limits)
-                if errors and fitted.names
-                else math.nan,
+                math.nan if errors is None else float(np.sqrt(max(0.0, errors[i, i]))),
             )
-            for d in data
+            for i, d in enumerate(data)
         )
 
-    predicted = rows(predict_rows, prediction_errors)
+    matrix = None
+    if prediction_errors and fitted.names and predict_rows:
+        carried = None
+        if carried_from is not None:
+            names_carried = tuple(n for n in carried_from.names if n not in fitted.names)
+            measured = np.array([d.measured for d in fit_rows])
+            carried = Carried(
+                carried_from,
+                names_carried,
+                lambda values: (
+                    np.array([model.value(d.row, values) for d in fit_rows]) / measured - 1.0
+                ),
+                {n: (PARAMETERS[n].lower, PARAMETERS[n].upper) for n in names_carried}
+                | {n: v for n, v in dict(bounds or {}).items() if n in names_carried},
+            )
+        matrix = prediction_covariance(
+            lambda values: [model.value(d.row, values) for d in predict_rows],
+            fitted,
+            after,
+            limits,
+            carried,
+        )
+    predicted = rows(predict_rows, matrix)
     alternatives = []
     for descent in fitted.alternatives:
         other = dict(zip(fitted.names, descent.values, strict=True))
@@ -1482,10 +1629,11 @@ def calibrate(
     return Calibration(
         name,
         fitted,
-        rows(fit_rows, False),
+        rows(fit_rows, None),
         predicted,
         tuple(alternatives),
         step_check(model, predicted, after) if check_step else None,
+        () if matrix is None else tuple(tuple(float(c) for c in line) for line in matrix),
     )
 
 
@@ -1653,7 +1801,10 @@ def _transfer(
     if not own:
         return [first]
 
-    def refit(carried: Mapping[str, float], check_step: bool = True) -> Calibration:
+    def refit(carried: Mapping[str, float], kept: bool = True) -> Calibration:
+        # the kept refit carries S3's covariance into S2's predictions and checks the step;
+        # a refit from another minimum gives only its predictions (an alternative's have no
+        # standard errors)
         return calibrate(
             model,
             own,
@@ -1666,8 +1817,9 @@ def _transfer(
             before=before,
             screen=screen,
             starts=starts,
-            prediction_errors=False,
-            check_step=check_step,
+            prediction_errors=kept,
+            check_step=kept,
+            carried_from=first.fitted,
         )
 
     if progress is not None:
@@ -1679,8 +1831,7 @@ def _transfer(
         if progress is not None:
             progress("protocol (b), S2's refit from another minimum of S3's fit")
         carried = {k: v for k, v in other.parameters.items() if k not in own}
-        # only its predictions join the alternatives: no step check of its own
-        again = refit(first.fitted.parameters | dict(other.parameters), check_step=False)
+        again = refit(first.fitted.parameters | dict(other.parameters), kept=False)
         others.append(
             Alternative(
                 carried | again.fitted.parameters,
