@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from railbridge.cli.main import main
@@ -146,14 +147,17 @@ def test_a_small_fit_reports_parameters_rows_and_errors(
     assert all(p["after_standard_error"] > 0.0 for p in calibration["predicted"])
     assert all(p["after_standard_error"] is None for p in calibration["fitted_on"])
     assert set(calibration["mae_predicted_percent"]) == {"S3 5.7A", "S3 5.8A"}
-    # the predicted rows' covariance, whose diagonal is their squared standard errors, and
-    # the standard error of each table's MAE it implies
-    covariance = calibration["prediction_covariance"]
-    assert [covariance[i][i] for i in range(4)] == pytest.approx(
-        [p["after_standard_error"] ** 2 for p in calibration["predicted"]], rel=1e-9
-    )
+    # the predicted rows' covariance, and the standard error of each table's MAE it implies:
+    # 100 sqrt(gᵀPg)/n over the table's rows, g = sign(after/measured - 1)/measured
+    covariance = np.array(calibration["prediction_covariance"], dtype=float)
     spread = calibration["mae_predicted_standard_error_percent"]
-    assert set(spread) == {"S3 5.7A", "S3 5.8A"} and all(v > 0.0 for v in spread.values())
+    assert set(spread) == {"S3 5.7A", "S3 5.8A"}
+    for table in spread:
+        rows = [i for i, p in enumerate(calibration["predicted"]) if p["table"] == table[3:]]
+        chosen = [calibration["predicted"][i] for i in rows]
+        g = np.array([np.sign(p["after"] / p["measured"] - 1) / p["measured"] for p in chosen])
+        by_hand = 100.0 * float(np.sqrt(g @ covariance[np.ix_(rows, rows)] @ g)) / len(rows)
+        assert spread[table] == pytest.approx(by_hand, rel=1e-9) and by_hand > 0.0
     assert (tmp_path / "out" / "calibration.json").is_file()
     assert (tmp_path / "out" / "predictions.csv").read_text().count("\n") == 2 + 4 + 1
 

@@ -822,7 +822,7 @@ def test_protocol_b_refits_s2_from_every_other_minimum_of_s3s_fit(
 FIRST_ROWS = [Row("s3", r.quantity, r.side, r.speed) for r in ROWS]
 SECOND_ROWS = ROWS
 TARGET = Row("s2", "dlf", "left", 50)
-U = {r: 1.0 + SPEED[r] for r in SECOND_ROWS}
+U = {r: 1.0 + 5.0 * SPEED[r] for r in SECOND_ROWS}  # S2's rows 2.3-5.5: relative ≠ absolute
 V = {r: 0.5 - SPEED[r] for r in SECOND_ROWS}
 W, Z = 1.2, 0.8
 
@@ -938,3 +938,29 @@ def test_mae_standard_errors_carry_the_rows_correlation() -> None:
         0.0, abs=1e-12
     )
     assert math.isnan(mae_standard_errors(over, ())["S2 5.8A"])
+
+
+def test_a_row_without_a_value_loses_only_its_own_errors() -> None:
+    """A predicted row that is not finite (a rail no wheel crosses) has NaN in its line and
+    column of the covariance, and the other rows keep theirs; a carried fit without a
+    covariance (as many rows as parameters) leaves every row without one."""
+    from railbridge.studies.calibrate import Carried, prediction_covariance
+
+    def line(values: Mapping[str, float], row: Row) -> float:
+        return values["a"] + values["b"] * SPEED[row]
+
+    rng = np.random.default_rng(5)
+    truth = {"a": 1.0, "b": 0.3}
+    bounds = {"a": (0.0, 5.0), "b": (-5.0, 5.0)}
+    data = [Measured(r, line(truth, r) * (1 + 0.01 * rng.standard_normal()), np.nan) for r in ROWS]
+    free = fit(line, data, ["a", "b"], truth, bounds)
+    matrix = prediction_covariance(lambda v: [v["a"], np.nan], free, free.parameters, bounds)
+    assert matrix[0, 0] > 0.0
+    assert np.all(np.isnan(matrix[1])) and np.all(np.isnan(matrix[:, 1]))
+    exact = fit(line, data[:2], ["a", "b"], truth, bounds)  # two rows, two parameters
+    assert np.all(np.isnan(exact.standard_errors))
+    carried = Carried(exact, ("b",), lambda v: np.array([v["a"] - 1.0] * 3), bounds)
+    only_a = fit(line, data, ["a"], truth, {"a": (0.0, 5.0)}, fixed={"b": 0.3})
+    assert np.all(
+        np.isnan(prediction_covariance(lambda v: [v["a"]], only_a, truth, bounds, carried))
+    )

@@ -1292,9 +1292,11 @@ def prediction_covariance(
     are independent (Murphy and Topel, *J. Bus. Econ. Stat.* 3, 370, 1985, their cross terms
     vanishing).
 
-    NaN where it cannot be given: a covariance not estimated, a parameter on a bound, a row
-    or a step of it not finite. Like the parameters' errors it is linearised at the minimum
-    found and leaves out the scatter of the rows about the model."""
+    NaN where it cannot be given: everywhere when a covariance is not estimated (the
+    earlier fit's included) or a parameter ended on a bound, and in a row's line and column
+    when the row or a step of it is not finite. Like the parameters' errors it is
+    linearised at the minimum found and leaves out the scatter of the rows about the
+    model."""
     base = np.asarray(evaluate(values), dtype=float)
     unknown = np.full((base.size, base.size), math.nan)
     own = parameter_covariance(fitted)
@@ -1302,6 +1304,9 @@ def prediction_covariance(
         return unknown
     limits = dict(bounds) | (dict(carried.bounds) if carried is not None else {})
     gradient = forward_gradient(evaluate, values, fitted.names, fitted.steps, limits)
+    # A row that is not finite, or a step of it, has no error; the others keep theirs.
+    bad = ~(np.isfinite(base) & np.all(np.isfinite(gradient), axis=1))
+    gradient[bad] = 0.0
     result = gradient @ own @ gradient.T
     if carried is not None:
         earlier = parameter_covariance(carried.fitted)
@@ -1313,12 +1318,14 @@ def prediction_covariance(
         through = forward_gradient(carried.residuals, values, fitted.names, fitted.steps, limits)
         moved = forward_gradient(carried.residuals, values, carried.names, steps, limits)
         if not (np.all(np.isfinite(through)) and np.all(np.isfinite(moved))):
-            return unknown
+            return unknown  # the refit's response to what it carries is not known
+        bad |= ~np.all(np.isfinite(direct), axis=1)
+        direct[bad] = 0.0
         response = -np.linalg.lstsq(through, moved, rcond=None)[0]
         total = direct + gradient @ response
         result = result + total @ earlier[np.ix_(index, index)] @ total.T
-    if not (np.all(np.isfinite(base)) and np.all(np.isfinite(result))):
-        return unknown
+    result[bad, :] = math.nan
+    result[:, bad] = math.nan
     return np.asarray(result, dtype=float)
 
 
@@ -1819,7 +1826,7 @@ def _transfer(
             starts=starts,
             prediction_errors=kept,
             check_step=kept,
-            carried_from=first.fitted,
+            carried_from=first.fitted if kept else None,
         )
 
     if progress is not None:
