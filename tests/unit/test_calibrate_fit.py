@@ -959,7 +959,7 @@ def test_a_row_without_a_value_loses_only_its_own_errors() -> None:
     assert np.all(np.isnan(matrix[1])) and np.all(np.isnan(matrix[:, 1]))
     exact = fit(line, data[:2], ["a", "b"], truth, bounds)  # two rows, two parameters
     assert np.all(np.isnan(exact.standard_errors))
-    carried = Carried(exact, ("b",), lambda v: np.array([v["a"] - 1.0] * 3), bounds)
+    carried = Carried(exact, ("b",), lambda v: np.array([v["a"] - 1.0] * 3))
     only_a = fit(line, data, ["a"], truth, {"a": (0.0, 5.0)}, fixed={"b": 0.3})
     assert np.all(
         np.isnan(prediction_covariance(lambda v: [v["a"]], only_a, truth, bounds, carried))

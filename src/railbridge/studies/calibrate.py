@@ -252,6 +252,11 @@ class Row:
         """The thesis table the row comes from."""
         return TABLES[self.quantity]
 
+    @property
+    def group(self) -> str:
+        """The bridge and table the errors are reported per, e.g. ``S2 5.8A``."""
+        return f"{BRIDGES[self.bridge].label} {self.table}"
+
     def label(self) -> str:
         """E.g. ``S2 DDF left 50 mph`` (``S2 CALIB left`` for the standing calibration)."""
         speed = "" if self.quantity == "calib" else f" {self.speed:g} mph"
@@ -1028,16 +1033,16 @@ def fit(
         model = np.array([evaluate(values, row) for row in rows])
         return np.asarray(model / measured - 1.0, dtype=float)
 
+    steps = [float(relative_step * v) for v in scale]
+
     def jacobian(x: Array) -> Array:
-        base = residuals(x)
-        columns = []
-        for index in range(x.size):
-            step = relative_step * scale[index]
-            shifted = x.copy()
-            # Step inward from an upper bound.
-            shifted[index] = x[index] + step if x[index] + step <= high[index] else x[index] - step
-            columns.append((residuals(shifted) - base) / (shifted[index] - x[index]))
-        return np.column_stack(columns)
+        return forward_gradient(
+            lambda values: residuals(np.array([values[n] for n in names])),
+            values_of(x),
+            names,
+            steps,
+            bounds,
+        )
 
     def descend(origin: Array) -> scipy.optimize.OptimizeResult:
         return scipy.optimize.least_squares(
@@ -1128,7 +1133,7 @@ def fit(
         evaluations=int(result.nfev),
         message=str(result.message),
         warnings=tuple(warnings),
-        steps=tuple(float(relative_step * v) for v in scale),
+        steps=tuple(steps),
         on_bound=tuple(bounded),
         descents=descents,
     )
@@ -1268,7 +1273,6 @@ class Carried:
     fitted: Fit
     names: tuple[str, ...]
     residuals: Callable[[Mapping[str, float]], Array]
-    bounds: Mapping[str, tuple[float, float]]
 
 
 def prediction_covariance(
@@ -1280,7 +1284,8 @@ def prediction_covariance(
 ) -> Array:
     """The covariance of the rows ``evaluate(values)`` that ``fitted``'s parameters imply, by
     the delta method: ``P = A C Aᵀ``, with ``A`` the rows' forward-difference gradient in the
-    fitted parameters (:func:`forward_gradient`) and ``C`` their covariance.
+    fitted parameters (:func:`forward_gradient`) and ``C`` their covariance. ``bounds``
+    holds every parameter stepped, the carried ones included.
 
     With ``carried`` the parameters ``θ₂`` of ``fitted`` were fitted with others, ``c``,
     held at an earlier fit's values, whose covariance ``C_c`` the earlier fit estimated from
@@ -1302,8 +1307,7 @@ def prediction_covariance(
     own = parameter_covariance(fitted)
     if own is None:
         return unknown
-    limits = dict(bounds) | (dict(carried.bounds) if carried is not None else {})
-    gradient = forward_gradient(evaluate, values, fitted.names, fitted.steps, limits)
+    gradient = forward_gradient(evaluate, values, fitted.names, fitted.steps, bounds)
     # A row that is not finite, or a step of it, has no error; the others keep theirs.
     bad = ~(np.isfinite(base) & np.all(np.isfinite(gradient), axis=1))
     gradient[bad] = 0.0
@@ -1314,9 +1318,9 @@ def prediction_covariance(
             return unknown
         index = [carried.fitted.names.index(n) for n in carried.names]
         steps = [carried.fitted.steps[i] for i in index]
-        direct = forward_gradient(evaluate, values, carried.names, steps, limits)
-        through = forward_gradient(carried.residuals, values, fitted.names, fitted.steps, limits)
-        moved = forward_gradient(carried.residuals, values, carried.names, steps, limits)
+        direct = forward_gradient(evaluate, values, carried.names, steps, bounds)
+        through = forward_gradient(carried.residuals, values, fitted.names, fitted.steps, bounds)
+        moved = forward_gradient(carried.residuals, values, carried.names, steps, bounds)
         if not (np.all(np.isfinite(through)) and np.all(np.isfinite(moved))):
             return unknown  # the refit's response to what it carries is not known
         bad |= ~np.all(np.isfinite(direct), axis=1)
@@ -1349,7 +1353,7 @@ def mean_absolute_errors(predictions: Sequence[Prediction]) -> dict[str, dict[st
     thesis, railbridge before and after over ``predictions`` (NaN: no value)."""
     groups: dict[str, list[Prediction]] = {}
     for p in predictions:
-        groups.setdefault(f"{BRIDGES[p.row.bridge].label} {p.row.table}", []).append(p)
+        groups.setdefault(p.row.group, []).append(p)
     result = {}
     for key, group in sorted(groups.items()):
         result[key] = {
@@ -1371,14 +1375,13 @@ def mae_standard_errors(
     correlate, and the covariance, not the rows' standard errors, carries that. NaN where the
     covariance is not given."""
     matrix = np.asarray(covariance, dtype=float)
+    if matrix.shape != (len(predictions), len(predictions)):
+        matrix = np.full((len(predictions), len(predictions)), math.nan)
     groups: dict[str, list[int]] = {}
     for index, p in enumerate(predictions):
-        groups.setdefault(f"{BRIDGES[p.row.bridge].label} {p.row.table}", []).append(index)
+        groups.setdefault(p.row.group, []).append(index)
     result = {}
     for key, members in sorted(groups.items()):
-        if matrix.shape != (len(predictions), len(predictions)):
-            result[key] = math.nan
-            continue
         weights = np.array(
             [
                 np.sign(predictions[i].after / predictions[i].measured - 1.0)
@@ -1604,6 +1607,7 @@ def calibrate(
     matrix = None
     if prediction_errors and fitted.names and predict_rows:
         carried = None
+        stepped = limits
         if carried_from is not None:
             names_carried = tuple(n for n in carried_from.names if n not in fitted.names)
             measured = np.array([d.measured for d in fit_rows])
@@ -1613,14 +1617,15 @@ def calibrate(
                 lambda values: (
                     np.array([model.value(d.row, values) for d in fit_rows]) / measured - 1.0
                 ),
-                {n: (PARAMETERS[n].lower, PARAMETERS[n].upper) for n in names_carried}
-                | {n: v for n, v in dict(bounds or {}).items() if n in names_carried},
             )
+            stepped = {
+                n: (PARAMETERS[n].lower, PARAMETERS[n].upper) for n in names_carried
+            } | limits
         matrix = prediction_covariance(
             lambda values: [model.value(d.row, values) for d in predict_rows],
             fitted,
             after,
-            limits,
+            stepped,
             carried,
         )
     predicted = rows(predict_rows, matrix)
@@ -1880,11 +1885,11 @@ def minima_range(
         for predicted in options:
             totals: dict[str, float] = {}
             for p in predicted:
-                key = f"{BRIDGES[p.row.bridge].label} {p.row.table}"
+                key = p.row.group
                 totals[key] = totals.get(key, 0.0) + 100.0 * abs(p.after / p.measured - 1.0)
             sums.append(totals)
         for p in c.predicted:
-            key = f"{BRIDGES[p.row.bridge].label} {p.row.table}"
+            key = p.row.group
             count[key] = count.get(key, 0) + 1
         for key in sums[0]:
             # NaN (a model run that failed) wherever it is, not dropped by min/max's order
