@@ -389,3 +389,29 @@ def test_a_stopped_run_says_where_its_model_runs_are(
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0
     assert str(tmp_path / "runs.jsonl") in err and "resumes" in err
+
+
+def test_the_pooled_leave_one_out_error_is_given_and_printed(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Protocol (c)'s pooled MAE gets the standard error of the pooled rows' joint
+    covariance (the fits share rows): in the JSON, recomputed here by the delta method over
+    ``pooled_covariance`` (1e-9, rounding), and printed after the pooled MAE. The protocol's
+    fits are stood in for by those of a line (``tests/unit/test_calibrate_fit.py``), so that
+    no trestle runs."""
+    import railbridge.studies.calibrate as calibrate_module
+    from tests.unit.test_calibrate_fit import _left_out
+
+    calibrations = _left_out(np.random.default_rng(37), 0.01)
+    monkeypatch.setattr(calibrate_module, "validation_protocol", lambda *a, **k: calibrations)
+    assert main(["field", "calibrate", "--protocol", "c", "--json"]) == 0
+    document = json.loads(capsys.readouterr().out)
+    (error,) = document["leave_one_speed_out_standard_error_percent"]["S2"].values()
+    rows = [p for c in calibrations for p in c.predicted]
+    g = np.array([np.sign(p.after / p.measured - 1) / p.measured for p in rows])
+    matrix = calibrate_module.pooled_covariance(calibrations)
+    assert error == pytest.approx(100.0 * float(np.sqrt(g @ matrix @ g)) / len(rows), rel=1e-9)
+    assert error > 0.0
+    assert main(["field", "calibrate", "--protocol", "c"]) == 0
+    (line,) = [x for x in capsys.readouterr().out.splitlines() if x.startswith("  S2 5.8A")]
+    assert line.endswith(f"+/- {error:.2f}")

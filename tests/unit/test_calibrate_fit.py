@@ -964,3 +964,181 @@ def test_a_row_without_a_value_loses_only_its_own_errors() -> None:
     assert np.all(
         np.isnan(prediction_covariance(lambda v: [v["a"]], only_a, truth, bounds, carried))
     )
+
+
+CRAWL_ROWS = [Row("s2", "peak", side, 1) for side in ("left", "right")]
+
+
+def _line_value(row: Row, values: Mapping[str, float]) -> float:
+    """``a`` at crawl, ``a + b s`` at speed (``a`` the ``chord_ei``, ``b`` the ``damping``
+    slot of the parameters)."""
+    if row.quantity == "peak":
+        return values["chord_ei"]
+    return values["chord_ei"] + values["damping"] * SPEED[row]
+
+
+def _left_out(rng: np.random.Generator, noise: float) -> list[Calibration]:
+    """Leave one speed out over the line's rows with one noisy data set: the three fits share
+    the crawl rows and each speed's rows are in two of them."""
+    from types import SimpleNamespace
+
+    from railbridge.studies.calibrate import calibrate, defaults
+
+    truth = defaults() | {"chord_ei": 1.0, "damping": 0.3}
+    model = SimpleNamespace(value=_line_value, options=SimpleNamespace(model="pile"))
+    data = {
+        r: Measured(r, _line_value(r, truth) * (1 + noise * rng.standard_normal()), np.nan)
+        for r in ROWS + CRAWL_ROWS
+    }
+    return [
+        calibrate(
+            model,  # type: ignore[arg-type]
+            ["chord_ei", "damping"],
+            [data[r] for r in ROWS + CRAWL_ROWS if r.speed != left],
+            [data[r] for r in ROWS if r.speed == left],
+            start=truth,
+            bounds={"chord_ei": (0.3, 3.0), "damping": (0.05, 5.0)},
+            name=f"(c) S2: leave {left} mph out",
+            check_step=False,
+        )
+        for left in (10, 30, 50)
+    ]
+
+
+def test_the_joint_covariance_of_fits_that_share_rows() -> None:
+    """Its diagonal blocks are each fit's own covariance (``s² (JᵀJ)⁻¹``; 1e-9, rounding),
+    and its off-diagonal blocks, for a model linear in its parameters, are exactly ``s_k s_l
+    H_k E_kl H_lᵀ``, computed here from the closed-form Jacobian ``J = X/m`` (1e-6: the
+    forward differences of a line are exact to rounding); fits with no row in common do not
+    covary. The pooled predictions' covariance holds the calibrations' own in its diagonal
+    blocks (1e-9)."""
+    from railbridge.studies.calibrate import (
+        joint_covariance,
+        parameter_covariance,
+        pooled_covariance,
+    )
+
+    calibrations = _left_out(np.random.default_rng(23), 0.01)
+    fits = [c.fitted for c in calibrations]
+    joint = joint_covariance(fits)
+    assert joint is not None and joint.shape == (6, 6)
+    for k, f in enumerate(fits):
+        own = parameter_covariance(f)
+        assert own is not None
+        np.testing.assert_allclose(joint[2 * k : 2 * k + 2, 2 * k : 2 * k + 2], own, rtol=1e-9)
+
+    influences = []
+    for c in calibrations:
+        measured = np.array([d.measured for d in c.fitted_on])
+        design = (
+            np.array([[1.0, 0.0 if r.quantity == "peak" else SPEED[r]] for r in c.fitted.rows])
+            / measured[:, None]
+        )
+        residuals = np.array(c.fitted.residuals)
+        spread = math.sqrt(float(residuals @ residuals) / (residuals.size - 2))
+        influences.append(spread * np.linalg.pinv(design))
+    first, second = fits[0].rows, fits[2].rows  # 10 mph left out and 50 mph left out
+    shared = [r for r in first if r in second]
+    expected = (
+        influences[0][:, [first.index(r) for r in shared]]
+        @ influences[2][:, [second.index(r) for r in shared]].T
+    )
+    np.testing.assert_allclose(joint[0:2, 4:6], expected, rtol=1e-6)
+
+    apart = [replace(fits[0], rows=tuple(replace(r, bridge="s3") for r in fits[0].rows)), fits[1]]
+    disjoint = joint_covariance(apart)
+    assert disjoint is not None
+    np.testing.assert_array_equal(disjoint[0:2, 2:4], 0.0)
+
+    pooled_matrix = pooled_covariance(calibrations)
+    for k, c in enumerate(calibrations):
+        np.testing.assert_allclose(
+            pooled_matrix[2 * k : 2 * k + 2, 2 * k : 2 * k + 2],
+            np.array(c.prediction_covariance),
+            rtol=1e-9,
+        )
+
+
+def test_pooled_errors_match_the_scatter_of_left_out_predictions() -> None:
+    """Monte Carlo: 1000 noisy data sets (1 %) of the line, each calibrated leaving one speed
+    out three times; the six pooled predictions' covariance, averaged over the data sets,
+    against their scatter's. Each variance must be within 15 % (a 1000-sample variance has a
+    sampling error of 4.5 %, so 3.3 of them) and each covariance, over the product of the two
+    rows' scattered standard deviations, within 0.1 of their correlation (a correlation's
+    sampling error is below 0.032 here). The fits covary through the rows they share: the 10
+    and 30 mph predictions, of fits that share the 50 mph and crawl rows, correlate by 0.26,
+    which treating the fits as independent (0) would miss, so the check can fail (the
+    other pairs of speeds correlate by about 0: the 10-30 entries carry that power). The
+    pooled MAE's error is the delta method over that covariance."""
+    from railbridge.studies.calibrate import (
+        mae_standard_errors,
+        pooled_covariance,
+        pooled_standard_errors,
+    )
+
+    rng = np.random.default_rng(29)
+    predictions, reported = [], []
+    for _ in range(1000):
+        calibrations = _left_out(rng, 0.01)
+        reported.append(pooled_covariance(calibrations))
+        predictions.append([p.after for c in calibrations for p in c.predicted])
+    scatter = np.cov(np.array(predictions).T)
+    spread = np.sqrt(np.diag(scatter))
+    mean = np.mean(reported, axis=0)
+    np.testing.assert_allclose(np.diag(mean), np.diag(scatter), rtol=0.15)
+    off = ~np.eye(6, dtype=bool)  # the covariances, in units of the scattered deviations
+    correlation = np.corrcoef(np.array(predictions).T)
+    np.testing.assert_allclose((mean / np.outer(spread, spread))[off], correlation[off], atol=0.1)
+    assert abs(scatter[0, 2] / (spread[0] * spread[2])) > 0.2  # the fits do covary
+    rows = [p for c in calibrations for p in c.predicted]
+    assert pooled_standard_errors(calibrations, "(c) S2") == pytest.approx(
+        mae_standard_errors(rows, pooled_covariance(calibrations))
+    )
+
+
+def test_pooled_errors_are_nan_without_a_covariance_and_refuse_carried_fits() -> None:
+    """A fit without a covariance (a parameter on a bound) or without its Jacobian leaves the
+    pooled rows without errors; a calibration that carries an earlier fit's values is
+    refused, its errors holding a covariance the joint one does not relate, and so is a fit
+    that holds a row twice (rows are paired by equality)."""
+    from railbridge.studies.calibrate import joint_covariance, pooled_covariance
+
+    calibrations = _left_out(np.random.default_rng(31), 0.01)
+    bounded = [
+        replace(calibrations[0], fitted=replace(calibrations[0].fitted, on_bound=("damping",)))
+    ]
+    assert np.all(np.isnan(pooled_covariance(bounded + calibrations[1:])))
+    with pytest.raises(ValueError, match="carried"):
+        pooled_covariance([replace(calibrations[0], carried=("damping",))])
+    assert pooled_covariance([]).shape == (0, 0)
+    # a fit without its Jacobian has nothing to pair; one that repeats a row cannot be paired
+    fits = [c.fitted for c in calibrations]
+    assert joint_covariance([replace(fits[0], jacobian=()), *fits[1:]]) is None
+    twice = replace(fits[0], rows=(fits[0].rows[0], *fits[0].rows[:-1]))
+    with pytest.raises(ValueError, match="repeats a row"):
+        joint_covariance([twice])
+
+
+def test_a_carried_fit_without_a_covariance_is_said_to_leave_no_errors() -> None:
+    """Protocol (b) with S3's fit ending a parameter on a bound: S2's predictions have no
+    standard errors, and the calibration says why in one warning naming what it carries."""
+    from types import SimpleNamespace
+
+    from railbridge.studies.calibrate import calibrate
+
+    first, second = _two_step(np.random.default_rng(41), 0.03, 0.01)
+    assert not any("no standard errors" in w for w in second.warnings)
+    model = SimpleNamespace(value=_two_step_value, options=SimpleNamespace(model="pile"))
+    again = calibrate(
+        model,  # type: ignore[arg-type]
+        ["chord_ei"],
+        second.fitted_on,  # type: ignore[arg-type]
+        [Measured(TARGET, 2.0, np.nan)],
+        start=dict(first.fitted.parameters) | {"chord_ei": 1.0},
+        bounds={"bent_stiffness": (0.1, 5.0), "damping": (0.05, 5.0), "chord_ei": (0.3, 3.0)},
+        check_step=False,
+        carried_from=replace(first.fitted, on_bound=("damping",)),
+    )
+    assert math.isnan(again.predicted[0].after_standard_error)
+    (note,) = [w for w in again.warnings if "no standard errors" in w]
+    assert "bent_stiffness, damping" in note and again.carried == ("bent_stiffness", "damping")

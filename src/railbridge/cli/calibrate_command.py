@@ -294,6 +294,7 @@ def _calibrate(arguments: argparse.Namespace) -> int:
         model_revision,
         parse_speeds,
         pooled,
+        pooled_standard_errors,
         reduced_rows,
         validation_protocol,
     )
@@ -446,6 +447,13 @@ def _calibrate(arguments: argparse.Namespace) -> int:
         document["leave_one_speed_out_percent"] = {
             bridge: pooled(results, f"(c) {bridge}") for bridge in ("S2", "S3")
         }
+        document["leave_one_speed_out_standard_error_percent"] = {
+            bridge: {
+                table: None if math.isnan(error) else error
+                for table, error in pooled_standard_errors(results, f"(c) {bridge}").items()
+            }
+            for bridge in ("S2", "S3")
+        }
     if any(r.alternatives for r in results):
         document["minima_range_percent"] = {
             prefix: {table: list(span) for table, span in minima_range(results, prefix).items()}
@@ -468,11 +476,14 @@ def _calibrate(arguments: argparse.Namespace) -> int:
                 print(f"  {prefix:12s} {table:9s} {low:6.2f} - {high:6.2f}")
     if "leave_one_speed_out_percent" in document:
         print("\n(c) leave one speed out, all speeds predicted once: mean absolute error (%)")
-        for tables in document["leave_one_speed_out_percent"].values():
+        errors = document["leave_one_speed_out_standard_error_percent"]
+        for bridge, tables in document["leave_one_speed_out_percent"].items():
             for table, mae in tables.items():
+                error = errors[bridge].get(table)
                 print(
                     f"  {table:9s} thesis {mae['thesis']:6.2f}  railbridge before "
                     f"{mae['before']:6.2f}  after {mae['after']:6.2f}"
+                    + ("" if error is None else f" +/- {error:.2f}")
                 )
     return 0
 

@@ -53,6 +53,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
+import scipy.linalg
 import scipy.optimize
 import scipy.stats
 from numpy.typing import NDArray
@@ -916,6 +917,10 @@ class Fit:
     descents: tuple[Descent, ...] = ()
     """Every descent (the kept one among them), in the order they ran: from the start, then
     from the screened points, best first."""
+    jacobian: tuple[tuple[float, ...], ...] = ()
+    """The relative residuals' forward-difference gradient at the kept end (rows ×
+    parameters), from which the covariance is estimated; :func:`joint_covariance` needs it
+    to relate fits that share rows."""
 
     @property
     def alternatives(self) -> tuple[Descent, ...]:
@@ -954,6 +959,7 @@ class Fit:
             "message": self.message,
             "warnings": list(self.warnings),
             "descents": [d.as_dict() for d in self.descents],
+            "jacobian": [[clean(c) for c in line] for line in self.jacobian],
         }
 
 
@@ -1136,6 +1142,7 @@ def fit(
         steps=tuple(steps),
         on_bound=tuple(bounded),
         descents=descents,
+        jacobian=tuple(tuple(float(c) for c in line) for line in matrix),
     )
 
 
@@ -1243,6 +1250,54 @@ def parameter_covariance(fitted: Fit) -> Array | None:
     return np.asarray(correlation * np.outer(errors, errors), dtype=float)
 
 
+def joint_covariance(fits: Sequence[Fit]) -> Array | None:
+    """The covariance of several fits' parameters, stacked in the fits' order, when some of
+    their rows are the same measurements (protocol (c): each speed's rows are in two of its
+    three fits, the crawl and calibration rows in all three).
+
+    A fit's estimate moves with its rows' errors ``ε`` (the relative residuals at the true
+    parameters) as ``θ̂ - θ ≈ -H ε``, ``H = (JᵀJ)⁻¹Jᵀ``, the Gauss–Newton linearisation its
+    own covariance rests on; two fits therefore covary through the rows they share. With
+    each fit's ``G_k = s_k H_k S_k``, ``S_k`` selecting its rows from all the fits' rows and
+    ``s_k`` its residual standard deviation, the joint covariance is ``G Gᵀ`` (``G`` the
+    ``G_k`` stacked): ``Cov(θ̂_k, θ̂_l) = s_k s_l H_k E_kl H_lᵀ``, ``E_kl`` pairing each row of
+    fit ``k`` with the same row of fit ``l``. That is the sandwich covariance of the fits'
+    estimating equations ``J_kᵀ r_k = 0`` stacked into one (Stefanski and Boos, *Am.
+    Stat.* 56, 29-38, 2002), with the rows' errors independent. Scaling each fit's share by
+    its own ``s_k`` is what keeps the diagonal blocks the fits' own covariances ``s_k²
+    (J_kᵀJ_k)⁻¹`` (a variance pooled over the fits would change each fit's reported errors)
+    and the whole positive semidefinite. Rows are paired by equality, so measurements that
+    differ but share an error (every DLF and DDF is a ratio over the same crawl run) are
+    taken as independent, as each fit's own covariance takes them.
+
+    None where a fit's own covariance means nothing (:func:`parameter_covariance`) or its
+    Jacobian is not kept; a fit that holds a row twice cannot be paired by its rows and is
+    refused."""
+    pool: dict[Row, int] = {}
+    for fitted in fits:
+        if len(set(fitted.rows)) != len(fitted.rows):
+            raise ValueError("joint_covariance pairs fits by their rows: a fit repeats a row")
+        for row in fitted.rows:
+            pool.setdefault(row, len(pool))
+    shares = []
+    for fitted in fits:
+        jacobian = np.array(fitted.jacobian, dtype=float)
+        residuals = np.array(fitted.residuals, dtype=float)
+        if parameter_covariance(fitted) is None or jacobian.shape != (
+            len(fitted.rows),
+            len(fitted.names),
+        ):
+            return None
+        deviation = math.sqrt(float(residuals @ residuals) / (residuals.size - len(fitted.names)))
+        share = np.zeros((len(fitted.names), len(pool)))
+        share[:, [pool[row] for row in fitted.rows]] = deviation * np.linalg.pinv(jacobian)
+        shares.append(share)
+    if not shares:
+        return np.zeros((0, 0))
+    stacked = np.vstack(shares)
+    return np.asarray(stacked @ stacked.T, dtype=float)
+
+
 def forward_gradient(
     evaluate: Callable[[Mapping[str, float]], Sequence[float] | Array],
     values: Mapping[str, float],
@@ -1281,11 +1336,13 @@ def prediction_covariance(
     values: Mapping[str, float],
     bounds: Mapping[str, tuple[float, float]],
     carried: Carried | None = None,
+    gradient: Array | None = None,
 ) -> Array:
     """The covariance of the rows ``evaluate(values)`` that ``fitted``'s parameters imply, by
     the delta method: ``P = A C Aᵀ``, with ``A`` the rows' forward-difference gradient in the
-    fitted parameters (:func:`forward_gradient`) and ``C`` their covariance. ``bounds``
-    holds every parameter stepped, the carried ones included.
+    fitted parameters (:func:`forward_gradient`; ``gradient`` when it is already computed)
+    and ``C`` their covariance. ``bounds`` holds every parameter stepped, the carried ones
+    included.
 
     With ``carried`` the parameters ``θ₂`` of ``fitted`` were fitted with others, ``c``,
     held at an earlier fit's values, whose covariance ``C_c`` the earlier fit estimated from
@@ -1307,11 +1364,11 @@ def prediction_covariance(
     own = parameter_covariance(fitted)
     if own is None:
         return unknown
-    gradient = forward_gradient(evaluate, values, fitted.names, fitted.steps, bounds)
-    # A row that is not finite, or a step of it, has no error; the others keep theirs.
+    if gradient is None:
+        gradient = forward_gradient(evaluate, values, fitted.names, fitted.steps, bounds)
+    gradient = np.asarray(gradient, dtype=float)
     bad = ~(np.isfinite(base) & np.all(np.isfinite(gradient), axis=1))
-    gradient[bad] = 0.0
-    result = gradient @ own @ gradient.T
+    terms = [(gradient, own)]
     if carried is not None:
         earlier = parameter_covariance(carried.fitted)
         if earlier is None:
@@ -1324,13 +1381,29 @@ def prediction_covariance(
         if not (np.all(np.isfinite(through)) and np.all(np.isfinite(moved))):
             return unknown  # the refit's response to what it carries is not known
         bad |= ~np.all(np.isfinite(direct), axis=1)
-        direct[bad] = 0.0
         response = -np.linalg.lstsq(through, moved, rcond=None)[0]
-        total = direct + gradient @ response
-        result = result + total @ earlier[np.ix_(index, index)] @ total.T
+        terms.append((direct + gradient @ response, earlier[np.ix_(index, index)]))
+    return _sandwich(terms, bad)
+
+
+def _sandwich(terms: Sequence[tuple[Array, Array]], bad: Array) -> Array:
+    """``Σ G C Gᵀ`` over ``terms`` (a rows' gradient ``G`` and a covariance ``C``), with
+    NaN in the line and column of each ``bad`` row (a row that, or a step of which, has no
+    value), the others keeping theirs."""
+    result = np.zeros((bad.size, bad.size))
+    for gradient, covariance in terms:
+        masked = np.where(bad[:, None], 0.0, gradient)
+        result = result + masked @ covariance @ masked.T
     result[bad, :] = math.nan
     result[:, bad] = math.nan
-    return np.asarray(result, dtype=float)
+    return result
+
+
+def _deviation(variance: float) -> float:
+    """The square root of a variance that rounding may leave a little below zero; NaN for
+    one that is not finite (``max(0.0, nan)`` is 0.0, which would pass an unknown error for
+    an exact one)."""
+    return math.sqrt(max(0.0, variance)) if math.isfinite(variance) else math.nan
 
 
 def prediction_error(
@@ -1345,7 +1418,7 @@ def prediction_error(
     variance = float(
         prediction_covariance(lambda v: [evaluate(v)], fitted, values, bounds, carried)[0, 0]
     )
-    return math.nan if math.isnan(variance) else math.sqrt(max(0.0, variance))
+    return _deviation(variance)
 
 
 def mean_absolute_errors(predictions: Sequence[Prediction]) -> dict[str, dict[str, float]]:
@@ -1390,7 +1463,7 @@ def mae_standard_errors(
             ]
         ) * (100.0 / len(members))
         variance = float(weights @ matrix[np.ix_(members, members)] @ weights)
-        result[key] = math.sqrt(max(0.0, variance)) if math.isfinite(variance) else math.nan
+        result[key] = _deviation(variance)
     return result
 
 
@@ -1443,6 +1516,16 @@ class Calibration:
     prediction_covariance: tuple[tuple[float, ...], ...] = ()
     """The covariance of the predicted rows' *after* values that the fitted (and carried)
     parameters imply (:func:`prediction_covariance`; empty where none is estimated)."""
+    prediction_gradient: tuple[tuple[float, ...], ...] = ()
+    """The predicted rows' forward-difference gradient in the fitted parameters (rows ×
+    parameters, the fit's own steps; empty where no covariance is estimated), from which
+    :func:`pooled_covariance` relates calibrations whose fits share rows."""
+    carried: tuple[str, ...] = ()
+    """The parameters held at an earlier fit's values whose covariance is carried into the
+    predictions (protocol (b))."""
+    notes: tuple[str, ...] = ()
+    """What the calibration says of its predictions' errors beyond the fit's warnings (that
+    they have none because the fit they carry values from has no covariance)."""
 
     @property
     def mae_standard_errors(self) -> dict[str, float]:
@@ -1452,11 +1535,12 @@ class Calibration:
 
     @property
     def warnings(self) -> tuple[str, ...]:
-        """The fit's warnings, and the step check's when the predictions move with it."""
+        """The fit's warnings, the calibration's :attr:`notes`, and the step check's when
+        the predictions move with it."""
         check = self.step_check
         if check is None or check.largest_change <= STEP_CHECK_TOLERANCE:
-            return self.fitted.warnings
-        return (*self.fitted.warnings, check.warning())
+            return (*self.fitted.warnings, *self.notes)
+        return (*self.fitted.warnings, *self.notes, check.warning())
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready."""
@@ -1474,6 +1558,10 @@ class Calibration:
             "prediction_covariance": [
                 [None if math.isnan(c) else c for c in line] for line in self.prediction_covariance
             ],
+            "prediction_gradient": [
+                [None if math.isnan(c) else c for c in line] for line in self.prediction_gradient
+            ],
+            "carried": list(self.carried),
             "alternatives": [a.as_dict() for a in self.alternatives],
             "step_check": None if self.step_check is None else self.step_check.as_dict(),
             "warnings": list(self.warnings),
@@ -1599,17 +1687,26 @@ def calibrate(
                 d.thesis,
                 model.value(d.row, reference),
                 model.value(d.row, after),
-                math.nan if errors is None else float(np.sqrt(max(0.0, errors[i, i]))),
+                math.nan if errors is None else _deviation(float(errors[i, i])),
             )
             for i, d in enumerate(data)
         )
 
     matrix = None
+    gradient: Array | None = None
+    names_carried: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
     if prediction_errors and fitted.names and predict_rows:
         carried = None
         stepped = limits
         if carried_from is not None:
             names_carried = tuple(n for n in carried_from.names if n not in fitted.names)
+            if parameter_covariance(carried_from) is None:
+                notes = (
+                    "the predictions have no standard errors: the fit they carry "
+                    f"{', '.join(names_carried)} from has no covariance (a parameter on a "
+                    "bound, too few rows or a rank-deficient Jacobian)",
+                )
             measured = np.array([d.measured for d in fit_rows])
             carried = Carried(
                 carried_from,
@@ -1621,13 +1718,16 @@ def calibrate(
             stepped = {
                 n: (PARAMETERS[n].lower, PARAMETERS[n].upper) for n in names_carried
             } | limits
-        matrix = prediction_covariance(
-            lambda values: [model.value(d.row, values) for d in predict_rows],
-            fitted,
-            after,
-            stepped,
-            carried,
-        )
+
+        def predict(values: Mapping[str, float]) -> list[float]:
+            return [model.value(d.row, values) for d in predict_rows]
+
+        if notes:  # the carried fit has no covariance: no model runs for none
+            matrix = np.full((len(predict_rows), len(predict_rows)), math.nan)
+        else:
+            if parameter_covariance(fitted) is not None:
+                gradient = forward_gradient(predict, after, fitted.names, fitted.steps, stepped)
+            matrix = prediction_covariance(predict, fitted, after, stepped, carried, gradient)
     predicted = rows(predict_rows, matrix)
     alternatives = []
     for descent in fitted.alternatives:
@@ -1646,6 +1746,9 @@ def calibrate(
         tuple(alternatives),
         step_check(model, predicted, after) if check_step else None,
         () if matrix is None else tuple(tuple(float(c) for c in line) for line in matrix),
+        () if gradient is None else tuple(tuple(float(c) for c in line) for line in gradient),
+        names_carried,
+        notes,
     )
 
 
@@ -1864,6 +1967,43 @@ def pooled(calibrations: Sequence[Calibration], prefix: str) -> dict[str, dict[s
     starts with ``prefix`` (leave-one-speed-out: each speed predicted once)."""
     rows = [p for c in calibrations if c.name.startswith(prefix) for p in c.predicted]
     return mean_absolute_errors(rows)
+
+
+def pooled_covariance(calibrations: Sequence[Calibration]) -> Array:
+    """The covariance of the predicted rows of several calibrations, in order, when their
+    fits share rows (protocol (c)): ``P_kl = A_k Cov(θ̂_k, θ̂_l) A_lᵀ``, with ``A_k`` each
+    calibration's prediction gradient and the fits' joint covariance
+    (:func:`joint_covariance`). The diagonal blocks are the calibrations' own
+    :attr:`Calibration.prediction_covariance`. NaN everywhere where a fit has no covariance,
+    and in a row's line and column where it or its gradient has no value. Calibrations that
+    carry an earlier fit's values are refused: their predictions' errors hold the earlier
+    fit's covariance too, which this does not relate."""
+    if any(c.carried for c in calibrations):
+        raise ValueError("pooled_covariance relates fits of their own rows, not carried ones")
+    size = sum(len(c.predicted) for c in calibrations)
+    if size == 0:
+        return np.zeros((0, 0))
+    joint = joint_covariance([c.fitted for c in calibrations])
+    gradients = [np.array(c.prediction_gradient, dtype=float) for c in calibrations]
+    if joint is None or any(
+        g.shape != (len(c.predicted), len(c.fitted.names))
+        for g, c in zip(gradients, calibrations, strict=True)
+    ):
+        return np.full((size, size), math.nan)
+    stacked = scipy.linalg.block_diag(*gradients)
+    after = np.array([p.after for c in calibrations for p in c.predicted], dtype=float)
+    bad = ~(np.isfinite(after) & np.all(np.isfinite(stacked), axis=1))
+    return _sandwich([(stacked, joint)], bad)
+
+
+def pooled_standard_errors(calibrations: Sequence[Calibration], prefix: str) -> dict[str, float]:
+    """Per bridge and table, the standard error (%) of :func:`pooled`'s mean absolute error
+    after calibration, from the predicted rows' joint covariance (:func:`pooled_covariance`;
+    :func:`mae_standard_errors`): in leave-one-speed-out each speed's rows are fitted in the
+    other fits, so the pooled rows' errors correlate across fits."""
+    chosen = [c for c in calibrations if c.name.startswith(prefix)]
+    rows = [p for c in chosen for p in c.predicted]
+    return mae_standard_errors(rows, pooled_covariance(chosen))
 
 
 def minima_range(
