@@ -289,6 +289,7 @@ def _calibrate(arguments: argparse.Namespace) -> int:
         check_parameters,
         check_start,
         defaults,
+        json_number,
         measured_rows,
         minima_range,
         model_revision,
@@ -449,7 +450,7 @@ def _calibrate(arguments: argparse.Namespace) -> int:
         }
         document["leave_one_speed_out_standard_error_percent"] = {
             bridge: {
-                table: None if math.isnan(error) else error
+                table: json_number(error)
                 for table, error in pooled_standard_errors(results, f"(c) {bridge}").items()
             }
             for bridge in ("S2", "S3")

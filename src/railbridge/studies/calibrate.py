@@ -849,6 +849,11 @@ def rigid_body_movement(
     return float(np.max(history[:, 0])), float(np.max(history[:, 1]))
 
 
+def json_number(value: float) -> float | None:
+    """``value`` for JSON, which has no NaN: None where it is NaN (not estimated, no value)."""
+    return None if math.isnan(value) else value
+
+
 @dataclass(frozen=True)
 class Descent:
     """One descent of :func:`fit`: where it began, where it ended, and how well it fits."""
@@ -934,10 +939,6 @@ class Fit:
 
     def as_dict(self) -> dict[str, object]:
         """JSON-ready (NaN as None)."""
-
-        def clean(x: float) -> float | None:
-            return None if math.isnan(x) else x
-
         return {
             "parameters": [
                 {
@@ -945,13 +946,13 @@ class Fit:
                     "unit": PARAMETERS[name].unit if name in PARAMETERS else "",
                     "start": start,
                     "value": value,
-                    "standard_error": clean(error),
+                    "standard_error": json_number(error),
                 }
                 for name, start, value, error in zip(
                     self.names, self.start, self.values, self.standard_errors, strict=True
                 )
             ],
-            "correlation": [[clean(c) for c in line] for line in self.correlation],
+            "correlation": [[json_number(c) for c in line] for line in self.correlation],
             "rows": [row.label() for row in self.rows],
             "residuals": list(self.residuals),
             "rms_residual": self.rms_residual,
@@ -959,7 +960,7 @@ class Fit:
             "message": self.message,
             "warnings": list(self.warnings),
             "descents": [d.as_dict() for d in self.descents],
-            "jacobian": [[clean(c) for c in line] for line in self.jacobian],
+            "jacobian": [[json_number(c) for c in line] for line in self.jacobian],
         }
 
 
@@ -1222,7 +1223,7 @@ class Prediction:
             "row": self.row.label(),
             "table": self.row.table,
             **{
-                key: (None if math.isnan(value) else value)
+                key: json_number(value)
                 for key, value in (
                     ("measured", self.measured),
                     ("thesis", self.thesis),
@@ -1470,7 +1471,7 @@ def mae_standard_errors(
 def _json_errors(predictions: Sequence[Prediction]) -> dict[str, dict[str, float | None]]:
     """:func:`mean_absolute_errors` with NaN (no thesis value) as None."""
     return {
-        table: {k: (None if math.isnan(v) else v) for k, v in errors.items()}
+        table: {k: json_number(v) for k, v in errors.items()}
         for table, errors in mean_absolute_errors(predictions).items()
     }
 
@@ -1552,14 +1553,13 @@ class Calibration:
             "mae_fitted_on_percent": _json_errors(self.fitted_on),
             "mae_predicted_percent": _json_errors(self.predicted),
             "mae_predicted_standard_error_percent": {
-                table: None if math.isnan(error) else error
-                for table, error in self.mae_standard_errors.items()
+                table: json_number(error) for table, error in self.mae_standard_errors.items()
             },
             "prediction_covariance": [
-                [None if math.isnan(c) else c for c in line] for line in self.prediction_covariance
+                [json_number(c) for c in line] for line in self.prediction_covariance
             ],
             "prediction_gradient": [
-                [None if math.isnan(c) else c for c in line] for line in self.prediction_gradient
+                [json_number(c) for c in line] for line in self.prediction_gradient
             ],
             "carried": list(self.carried),
             "alternatives": [a.as_dict() for a in self.alternatives],
@@ -1965,8 +1965,12 @@ def _transfer(
 def pooled(calibrations: Sequence[Calibration], prefix: str) -> dict[str, dict[str, float]]:
     """The mean absolute errors over the predicted rows of every calibration whose name
     starts with ``prefix`` (leave-one-speed-out: each speed predicted once)."""
-    rows = [p for c in calibrations if c.name.startswith(prefix) for p in c.predicted]
-    return mean_absolute_errors(rows)
+    return mean_absolute_errors([p for c in _named(calibrations, prefix) for p in c.predicted])
+
+
+def _named(calibrations: Sequence[Calibration], prefix: str) -> list[Calibration]:
+    """The calibrations whose names start with ``prefix`` (``"(c) S2"``: a protocol case's)."""
+    return [c for c in calibrations if c.name.startswith(prefix)]
 
 
 def pooled_covariance(calibrations: Sequence[Calibration]) -> Array:
@@ -2001,9 +2005,8 @@ def pooled_standard_errors(calibrations: Sequence[Calibration], prefix: str) -> 
     after calibration, from the predicted rows' joint covariance (:func:`pooled_covariance`;
     :func:`mae_standard_errors`): in leave-one-speed-out each speed's rows are fitted in the
     other fits, so the pooled rows' errors correlate across fits."""
-    chosen = [c for c in calibrations if c.name.startswith(prefix)]
-    rows = [p for c in chosen for p in c.predicted]
-    return mae_standard_errors(rows, pooled_covariance(chosen))
+    chosen = _named(calibrations, prefix)
+    return mae_standard_errors([p for c in chosen for p in c.predicted], pooled_covariance(chosen))
 
 
 def minima_range(
@@ -2017,9 +2020,7 @@ def minima_range(
     low: dict[str, float] = {}
     high: dict[str, float] = {}
     count: dict[str, int] = {}
-    for c in calibrations:
-        if not c.name.startswith(prefix):
-            continue
+    for c in _named(calibrations, prefix):
         options = [c.predicted, *(a.predicted for a in c.alternatives)]
         sums: list[dict[str, float]] = []
         for predicted in options:
