@@ -415,3 +415,44 @@ def test_the_pooled_leave_one_out_error_is_given_and_printed(
     assert main(["field", "calibrate", "--protocol", "c"]) == 0
     (line,) = [x for x in capsys.readouterr().out.splitlines() if x.startswith("  S2 5.8A")]
     assert line.endswith(f"+/- {error:.2f}")
+
+
+def test_the_model_revision_digests_the_whole_package(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A stored model run is reused only by the same code and data, so the digest must read
+    every file of the package, not only the calibration's own: the solver's and the presets'
+    too (the calibration lives two levels down, in ``studies/calibrate/``)."""
+    import railbridge
+    from railbridge.studies.calibrate import model_revision
+
+    read: list[Path] = []
+    original = Path.read_bytes
+
+    def recording(self: Path) -> bytes:
+        read.append(self.resolve())
+        return original(self)
+
+    monkeypatch.setattr(Path, "read_bytes", recording)
+    model_revision.__wrapped__()
+    root = Path(railbridge.__file__).resolve().parent
+    assert root / "__init__.py" in read
+    assert any(root / "solve" in p.parents for p in read)
+    assert any(root / "presets" / "data" in p.parents for p in read)
+    assert all(root in p.parents for p in read)
+
+
+def test_the_module_refuses_an_unknown_case_in_one_line() -> None:
+    """``python -m railbridge.studies.calibrate`` takes the protocol's cases a, b and c;
+    another is refused in one line naming it, before any model runs."""
+    import subprocess
+    import sys
+
+    completed = subprocess.run(
+        [sys.executable, "-m", "railbridge.studies.calibrate", "a", "d"],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=120,
+    )
+    assert completed.returncode == 2
+    assert completed.stdout == ""
+    assert completed.stderr.strip() == "railbridge: error: case: got 'd'; expected a, b or c"

@@ -537,7 +537,7 @@ def test_the_protocol_starts_the_play_only_where_it_fits_it(
         seen.append((tuple(names), dict(start or {}), dict(options.get("before") or {})))
         return None
 
-    monkeypatch.setattr(module, "calibrate", record)
+    monkeypatch.setattr(module.protocol, "calibrate", record)
     model = module.TrestleModel(module.ModelOptions(seats="held"))
     module.validation_protocol(model, ("damping", "bent_play"), cases=("a",), start={"fixity": 0.5})
     module.validation_protocol(model, ("damping",), cases=("a",))
@@ -795,7 +795,7 @@ def test_protocol_b_refits_s2_from_every_other_minimum_of_s3s_fit(
         fitted = replace(empty, names=("bent_stiffness",), values=(1.0,), rms_residual=0.19)
         return module.Calibration(name, fitted, (), prediction(1.2))
 
-    monkeypatch.setattr(module, "calibrate", stand_in)
+    monkeypatch.setattr(module.protocol, "calibrate", stand_in)
     model = module.TrestleModel(module.ModelOptions(seats="held"))
     results = module.validation_protocol(
         model, ("bent_stiffness", "damping", "fixity"), cases=("b",), start={"damping": 0.4}
