@@ -30,6 +30,7 @@ BAD = [
     (["--bridge", "s2", "--time-step", "1 s"], "--time-step"),
     (["--bridge", "s2", "--max-evaluations", "0"], "--max-evaluations"),
     (["--bridge", "s2", "--screen", "-1"], "--screen"),
+    (["--bridge", "s2", "--workers", "0"], "--workers"),
     (["--bridge", "s2", "--starts", "2"], "--starts"),
     (["--bridge", "s2", "--screen", "4", "--starts", "5"], "--starts"),
     (["--bridge", "s2", "--screen", "4", "--starts", "two"], "--starts"),

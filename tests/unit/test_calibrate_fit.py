@@ -7,6 +7,7 @@ calibrated back to known parameters in ``tests/regression/test_calibrate_synthet
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import replace
@@ -28,6 +29,11 @@ from railbridge.studies.calibrate import (
     measured_rows,
     parse_speeds,
 )
+
+
+def _made_one_by_one(points: object, rows: object) -> None:
+    """A stand-in model's ``prefetch``: its values are made as they are asked for."""
+
 
 ROWS = [Row("s2", "ddf", side, speed) for speed in (10, 30, 50) for side in ("left", "right")]
 SPEED = {row: row.speed / 50.0 + (0.01 if row.side == "right" else 0.0) for row in ROWS}
@@ -668,7 +674,11 @@ def test_a_calibration_predicts_its_rows_at_the_other_minima_too() -> None:
         return 1.0 + ((d - 2.0) ** 2 - 1.0) ** 2 + 0.001 * (d - 1.0) ** 2
 
     # no time step enters the stand-in: at half the step it is itself
-    model = SimpleNamespace(value=value, options=SimpleNamespace(model="pile", time_step=1e-3))
+    model = SimpleNamespace(
+        prefetch=_made_one_by_one,
+        value=value,
+        options=SimpleNamespace(model="pile", time_step=1e-3),
+    )
     model.at_time_step = lambda step: model
     data = [Measured(r, 1.0 + 0.05 * (-1) ** i, np.nan) for i, r in enumerate(ROWS)]
     result = _damping_fit(model, data, Measured(predicted_row, 1.5, 1.9), 3.2, screen=8)
@@ -707,8 +717,13 @@ def test_a_calibration_warns_when_its_predictions_move_with_half_the_step(
     def value(row: Row, values: Mapping[str, float]) -> float:
         return 1.0 + 0.1 * values["damping"]
 
-    model = SimpleNamespace(value=value, options=SimpleNamespace(model="pile", time_step=1e-3))
+    model = SimpleNamespace(
+        prefetch=_made_one_by_one,
+        value=value,
+        options=SimpleNamespace(model="pile", time_step=1e-3),
+    )
     half = SimpleNamespace(
+        prefetch=_made_one_by_one,
         value=lambda row, values: moved * value(row, values),
         options=SimpleNamespace(model="pile", time_step=5e-4),
     )
@@ -843,7 +858,9 @@ def _two_step(
     from railbridge.studies.calibrate import calibrate, defaults
 
     truth = defaults() | {"bent_stiffness": 1.0, "damping": 1.0, "chord_ei": 1.0}
-    model = SimpleNamespace(value=_two_step_value, options=SimpleNamespace(model="pile"))
+    model = SimpleNamespace(
+        prefetch=_made_one_by_one, value=_two_step_value, options=SimpleNamespace(model="pile")
+    )
 
     def rows(chosen: list[Row], noise: float) -> list[Measured]:
         return [
@@ -985,7 +1002,9 @@ def _left_out(rng: np.random.Generator, noise: float) -> list[Calibration]:
     from railbridge.studies.calibrate import calibrate, defaults
 
     truth = defaults() | {"chord_ei": 1.0, "damping": 0.3}
-    model = SimpleNamespace(value=_line_value, options=SimpleNamespace(model="pile"))
+    model = SimpleNamespace(
+        prefetch=_made_one_by_one, value=_line_value, options=SimpleNamespace(model="pile")
+    )
     data = {
         r: Measured(r, _line_value(r, truth) * (1 + noise * rng.standard_normal()), np.nan)
         for r in ROWS + CRAWL_ROWS
@@ -1128,7 +1147,9 @@ def test_a_carried_fit_without_a_covariance_is_said_to_leave_no_errors() -> None
 
     first, second = _two_step(np.random.default_rng(41), 0.03, 0.01)
     assert not any("no standard errors" in w for w in second.warnings)
-    model = SimpleNamespace(value=_two_step_value, options=SimpleNamespace(model="pile"))
+    model = SimpleNamespace(
+        prefetch=_made_one_by_one, value=_two_step_value, options=SimpleNamespace(model="pile")
+    )
     again = calibrate(
         model,  # type: ignore[arg-type]
         ["chord_ei"],
@@ -1142,3 +1163,64 @@ def test_a_carried_fit_without_a_covariance_is_said_to_leave_no_errors() -> None
     assert math.isnan(again.predicted[0].after_standard_error)
     (note,) = [w for w in again.warnings if "no standard errors" in w]
     assert "bent_stiffness, damping" in note and again.carried == ("bent_stiffness", "damping")
+
+
+def test_prefetched_runs_are_the_ones_made_one_by_one(tmp_path: Path) -> None:
+    """``TrestleModel.prefetch`` makes the runs of several points at once on worker
+    processes; what it keeps must be what the model makes one by one in this process, bit
+    for bit (the model is deterministic; only where a run is made changes), counted and
+    stored the same, and a value asked for afterwards is not made again. Two points, a
+    crossing at two speeds and two static readings each, at a coarse 5 ms step."""
+    from railbridge.studies.calibrate import ModelOptions, TrestleModel, defaults
+
+    options = ModelOptions(time_step=5e-3)
+    rows = [
+        Row("s3", "ddf", "left", 10),
+        Row("s3", "dlf", "right", 30),
+        Row("s3", "rbm", "left", 1),
+        Row("s3", "calib", "left", 0),
+    ]
+    points = [defaults() | {"damping": 0.8, "bent_play": 1.0}, defaults() | {"damping": 1.2}]
+    at_once = TrestleModel(options, store=tmp_path / "runs.jsonl", workers=2)
+    at_once.prefetch(points, rows)
+    one_by_one = TrestleModel(options)
+    expected = [one_by_one.value(row, point) for point in points for row in rows]
+    assert at_once.cache == one_by_one.cache  # every run, all its values, exactly
+    assert at_once.runs == one_by_one.runs == 4  # two speeds at two points
+    lines = (tmp_path / "runs.jsonl").read_text(encoding="utf-8").splitlines()
+    stored = {entry["key"]: entry["value"] for entry in map(json.loads, lines)}
+    assert len(lines) == len(stored)  # each run stored once, in the order the workers ended
+    assert stored == {repr(key): list(value) for key, value in one_by_one.cache.items()}
+
+    def not_again(*args: object) -> None:
+        raise AssertionError("made again, not taken from the prefetched runs")
+
+    at_once._built = not_again  # type: ignore[method-assign]
+    assert [at_once.value(row, point) for point in points for row in rows] == expected
+    at_once.prefetch(points, rows)  # everything is there: nothing to make
+
+
+def test_a_fit_hands_every_point_to_prefetch_before_evaluating_it() -> None:
+    """``fit(prefetch=...)`` is given every set of values before any of them is evaluated
+    (a residual's, the Jacobian's points, the screened points), so that a model can make
+    their runs at once; and the fit is the same as without it."""
+    handed: set[tuple[tuple[str, float], ...]] = set()
+    calls: list[int] = []
+
+    def prefetch(points: object) -> None:
+        assert isinstance(points, list)
+        calls.append(len(points))
+        handed.update(tuple(sorted(p.items())) for p in points)
+
+    def evaluate(values: Mapping[str, float], row: Row) -> float:
+        assert tuple(sorted(values.items())) in handed, "evaluated before it was handed"
+        return exponential(values, row)
+
+    data = synthetic(0.01, 3)
+    bounds = {"a": (0.1, 5.0), "b": (0.0, 2.0)}
+    start = {"a": 1.0, "b": 0.1}
+    told = fit(evaluate, data, ["a", "b"], start, bounds, screen=4, starts=2, prefetch=prefetch)
+    alone = fit(exponential, data, ["a", "b"], start, bounds, screen=4, starts=2)
+    assert told == alone
+    assert calls[0] == 4  # the screened points, at once
+    assert 3 in calls  # a Jacobian: its point and one step of each parameter

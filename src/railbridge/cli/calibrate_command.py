@@ -7,6 +7,7 @@ import argparse
 import csv
 import json
 import math
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -117,6 +118,14 @@ def register(actions: Any) -> None:
         help="with --screen: descend from the K best screened points as well as from the "
         "start; the other minima the fitted rows cannot tell from the kept one are reported "
         "with their predictions (default %(default)s)",
+    )
+    calibrate.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="local processes the model's independent runs are made on at once (a Jacobian's "
+        "points, the screened points, a fit's speeds; default: all cores); the result is "
+        "the same",
     )
     calibrate.add_argument(
         "--protocol",
@@ -312,6 +321,9 @@ def _calibrate(arguments: argparse.Namespace) -> int:
         raise InputError("--max-evaluations", arguments.max_evaluations, "a positive integer")
     if arguments.screen < 0:
         raise InputError("--screen", arguments.screen, "a whole number of points, 0 or more")
+    workers = arguments.workers if arguments.workers is not None else os.cpu_count() or 1
+    if workers < 1:
+        raise InputError("--workers", arguments.workers, "a whole number of 1 or more")
     starts_count = _whole("--starts", arguments.starts)
     if arguments.screen == 0 and starts_count != 1:
         raise InputError("--starts", arguments.starts, "1 without --screen (starts are screened)")
@@ -355,6 +367,7 @@ def _calibrate(arguments: argparse.Namespace) -> int:
         ModelOptions(arguments.model, step, irregularity_class, irregularity_seed, arguments.seats),
         progress=lambda text: print(text, file=sys.stderr, flush=True),
         store=store,
+        workers=workers,
     )
     if model.stored:
         print(f"read {len(model.stored)} earlier model runs from {store}", file=sys.stderr)

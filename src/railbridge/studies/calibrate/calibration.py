@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from railbridge.studies.calibrate.fitting import Fit, fit, forward_gradient
+from railbridge.studies.calibrate.fitting import Fit, Prefetch, fit, forward_gradient
 from railbridge.studies.calibrate.model import TrestleModel, check_parameters, defaults
 from railbridge.studies.calibrate.rows import (
     Array,
@@ -178,6 +178,7 @@ def step_check(
     if not rows:
         return None
     half = model.at_time_step(0.5 * model.options.time_step)
+    half.prefetch([values], [p.row for p in rows])
     changes = [abs(half.value(p.row, values) / p.after - 1.0) for p in rows]
     finite = [(c, p) for c, p in zip(changes, rows, strict=True) if math.isfinite(c)]
     if not finite:
@@ -220,6 +221,12 @@ def calibrate(
     first = defaults() | dict(start or {})
     reference = first if before is None else defaults() | dict(before)
     limits = {n: (PARAMETERS[n].lower, PARAMETERS[n].upper) for n in names} | dict(bounds or {})
+
+    def ahead(data: Sequence[Measured]) -> Prefetch:
+        """The model's runs of ``data``'s rows at the points it is given, made at once."""
+        chosen = [d.row for d in data]
+        return lambda points: model.prefetch(points, chosen)
+
     fitted = fit(
         lambda values, row: model.value(row, values),
         fit_rows,
@@ -230,10 +237,12 @@ def calibrate(
         max_evaluations=max_evaluations,
         screen=screen,
         starts=starts,
+        prefetch=ahead(fit_rows),
     )
     after = first | fitted.parameters
 
     def rows(data: Sequence[Measured], errors: Array | None) -> tuple[Prediction, ...]:
+        ahead(data)([reference, after])
         return tuple(
             Prediction(
                 d.row,
@@ -268,6 +277,7 @@ def calibrate(
                 lambda values: (
                     np.array([model.value(d.row, values) for d in fit_rows]) / measured - 1.0
                 ),
+                ahead(fit_rows),
             )
             stepped = {
                 n: (PARAMETERS[n].lower, PARAMETERS[n].upper) for n in names_carried
@@ -280,10 +290,17 @@ def calibrate(
             matrix = np.full((len(predict_rows), len(predict_rows)), math.nan)
         else:
             if parameter_covariance(fitted) is not None:
-                gradient = forward_gradient(predict, after, fitted.names, fitted.steps, stepped)
-            matrix = prediction_covariance(predict, fitted, after, stepped, carried, gradient)
+                gradient = forward_gradient(
+                    predict, after, fitted.names, fitted.steps, stepped, ahead(predict_rows)
+                )
+            matrix = prediction_covariance(
+                predict, fitted, after, stepped, carried, gradient, ahead(predict_rows)
+            )
     predicted = rows(predict_rows, matrix)
     alternatives = []
+    ahead(predict_rows)(
+        [first | dict(zip(fitted.names, d.values, strict=True)) for d in fitted.alternatives]
+    )
     for descent in fitted.alternatives:
         other = dict(zip(fitted.names, descent.values, strict=True))
         values = first | other

@@ -14,6 +14,10 @@ from railbridge.errors import InputError
 from railbridge.studies.calibrate.rows import Array, Measured, Row, json_number
 from railbridge.studies.calibrate_parameters import PARAMETERS
 
+#: What a fit may be given to make several evaluations' model runs at once: the sets of
+#: values about to be evaluated (:meth:`TrestleModel.prefetch
+#: <railbridge.studies.calibrate.model.TrestleModel.prefetch>`).
+Prefetch = Callable[[Sequence[Mapping[str, float]]], None]
 #: Above this absolute correlation the data are said not to separate two parameters.
 CORRELATION_LIMIT = 0.95
 #: Below this ratio of the least to the largest singular value of the column-scaled Jacobian
@@ -164,6 +168,7 @@ def fit(
     relative_step: float = 0.02,
     screen: int = 0,
     starts: int = 1,
+    prefetch: Prefetch | None = None,
 ) -> Fit:
     """Bounded least squares of the relative residuals ``(model - measured) / measured``.
 
@@ -182,6 +187,11 @@ def fit(
     cannot tell it from the fit's (:attr:`Descent.indistinguishable`): the model's peaks are
     not smooth in damping and stiffness, and a descent from the preset alone can end in a
     local minimum.
+
+    ``prefetch``, when given, is handed every set of values before they are evaluated
+    together (a residual's rows at once, the Jacobian's points, the screened points), so
+    that a model can make their runs at once (:meth:`TrestleModel.prefetch
+    <railbridge.studies.calibrate.model.TrestleModel.prefetch>`); the fit is the same.
     """
     check_start(names, start, bounds)
     if screen == 0 and starts != 1:
@@ -204,6 +214,8 @@ def fit(
 
     def residuals(x: Array) -> Array:
         values = values_of(x)
+        if prefetch is not None:
+            prefetch([values])
         model = np.array([evaluate(values, row) for row in rows])
         return np.asarray(model / measured - 1.0, dtype=float)
 
@@ -216,6 +228,7 @@ def fit(
             names,
             steps,
             bounds,
+            prefetch,
         )
 
     def descend(origin: Array) -> scipy.optimize.OptimizeResult:
@@ -234,6 +247,8 @@ def fit(
     shortfall = ""
     if screen > 0:
         candidates = screening_points(low, high, screen)
+        if prefetch is not None:
+            prefetch([values_of(c) for c in candidates])
         costs = np.array([float(np.sum(residuals(c) ** 2)) for c in candidates])
         order = [int(i) for i in np.argsort(costs, kind="stable") if np.isfinite(costs[i])]
         origins += [candidates[i] for i in order[:starts]]  # a failed point is no start
@@ -376,15 +391,23 @@ def forward_gradient(
     names: Sequence[str],
     steps: Sequence[float],
     bounds: Mapping[str, tuple[float, float]],
+    prefetch: Prefetch | None = None,
 ) -> Array:
     """The forward-difference Jacobian (outputs × ``names``) of ``evaluate`` at ``values``,
     each parameter stepped by its ``steps`` (a fit's own Jacobian steps), inward from an upper
-    bound, as :func:`fit` differentiates."""
+    bound, as :func:`fit` differentiates. ``prefetch`` is given every point first, which are
+    independent runs of the model (:meth:`TrestleModel.prefetch
+    <railbridge.studies.calibrate.model.TrestleModel.prefetch>`)."""
+    there = {
+        name: values[name] + step if values[name] + step <= bounds[name][1] else values[name] - step
+        for name, step in zip(names, steps, strict=True)
+    }
+    shifted = [dict(values) | {name: there[name]} for name in names]
+    if prefetch is not None:
+        prefetch([values, *shifted])
     base = np.asarray(evaluate(values), dtype=float)
     columns = [np.zeros(base.size)]
-    for name, step in zip(names, steps, strict=True):
-        here = values[name]
-        there = here + step if here + step <= bounds[name][1] else here - step
-        shifted = np.asarray(evaluate(dict(values) | {name: there}), dtype=float)
-        columns.append((shifted - base) / (there - here))
+    for name, point in zip(names, shifted, strict=True):
+        moved = np.asarray(evaluate(point), dtype=float)
+        columns.append((moved - base) / (there[name] - values[name]))
     return np.column_stack(columns)[:, 1:]

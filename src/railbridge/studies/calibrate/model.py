@@ -41,7 +41,8 @@ from railbridge.studies.calibrate.readings import (
     rigid_body_movement,
 )
 from railbridge.studies.calibrate.rows import BRIDGES, SIDES, TRAIN, Row
-from railbridge.studies.calibrate_parameters import PARAMETERS
+from railbridge.studies.calibrate_parameters import CRAWL_QUANTITIES, PARAMETERS
+from railbridge.studies.pool import run_in_pool
 from railbridge.studies.trestle_effects import MPH, variants
 
 ModelKind = Literal["pile", "track"]
@@ -284,6 +285,12 @@ class TrestleModel:
     store: Path | None = None
     stored: dict[str, tuple[float, ...]] = field(default_factory=dict)
     """The evaluations read from ``store``, by the text of their key."""
+    workers: int = 1
+    """The processes :meth:`prefetch` makes runs on at once (1: each run is made in this
+    process when it is asked for)."""
+    crossed: bool = False
+    """Whether this process has made a crossing (its compiled kernels are then loaded, and
+    the worker processes :meth:`prefetch` forks inherit them)."""
 
     def __post_init__(self) -> None:
         if self.store is None or not self.store.exists():
@@ -319,17 +326,57 @@ class TrestleModel:
         """The cached value of ``key``, else the stored one, else ``compute()``'s (stored)."""
         if key in self.cache:
             return self.cache[key]
-        text = repr(key)
-        if text in self.stored:
-            value = self.stored[text]
-        else:
-            value = tuple(float(v) for v in compute())
-            if self.store is not None:
-                line = {"revision": model_revision(), "key": text, "value": list(value)}
-                with self.store.open("a", encoding="utf-8") as stream:
-                    stream.write(json.dumps(line) + "\n")
+        if repr(key) in self.stored:
+            value = self.stored[repr(key)]
+            self.cache[key] = value
+            return value
+        return self._keep(key, compute())
+
+    def _keep(self, key: tuple[object, ...], computed: Sequence[float]) -> tuple[float, ...]:
+        """Cache a run just made, and append it to the store."""
+        value = tuple(float(v) for v in computed)
+        if self.store is not None:
+            line = {"revision": model_revision(), "key": repr(key), "value": list(value)}
+            with self.store.open("a", encoding="utf-8") as stream:
+                stream.write(json.dumps(line) + "\n")
         self.cache[key] = value
         return value
+
+    def prefetch(self, points: Sequence[Mapping[str, float]], rows: Sequence[Row]) -> None:
+        """Make at once, on :attr:`workers` processes, every run that the model's values of
+        ``rows`` at each of ``points`` need and that is neither cached nor stored, and keep
+        them as if each had been made when asked for (cached, stored, counted, told to
+        :attr:`progress`). The model is deterministic, so what is computed does not depend on
+        where or in which order: a fit's Jacobian, its screened points and its rows at several
+        speeds are independent runs. Nothing with one worker or fewer than two runs to make:
+        they are then made as they are asked for."""
+        if self.workers <= 1:
+            return
+        wanted: dict[tuple[object, ...], tuple[str, dict[str, float], float | str]] = {}
+        for values in points:
+            for row in rows:
+                what = row.quantity if row.quantity in CRAWL_QUANTITIES else row.speed
+                key = self._key(row.bridge, values, what)
+                if key not in self.cache and repr(key) not in self.stored:
+                    wanted.setdefault(key, (row.bridge, dict(values), what))
+        if len(wanted) < 2:
+            return
+        keys = list(wanted)
+        crossings = [k for k in keys if not isinstance(wanted[k][2], str)]
+        if crossings and not self.crossed:
+            # load the kernels here once, not in every worker forked from here
+            bridge, values, speed = wanted[crossings[0]]
+            if not isinstance(speed, str):
+                self.factors(bridge, values, speed)
+            keys.remove(crossings[0])
+        jobs = [(index, *wanted[key]) for index, key in enumerate(keys)]
+        for index, value in run_in_pool(
+            functools.partial(_computed, self.options), jobs, self.workers
+        ):
+            self._keep(keys[index], value)
+            bridge, values, what = wanted[keys[index]]
+            if not isinstance(what, str):
+                self._ran(bridge, values, what)
 
     def _built(self, bridge: str, values: Mapping[str, float]) -> tuple[Structure, Train]:
         structure = variants(BRIDGES[bridge].preset)[MODELS[self.options.model]]
@@ -347,11 +394,44 @@ class TrestleModel:
     def factors(self, bridge: str, values: Mapping[str, float], speed: float) -> tuple[float, ...]:
         """``(DDF left, DDF right, DLF left, DLF right, trough left, trough right)`` at
         ``speed`` mph (the troughs, the rigid-body movements at speed, in m)."""
-        return self._remembered(
-            self._key(bridge, values, speed), lambda: self._factors(bridge, values, speed)
-        )
 
-    def _factors(self, bridge: str, values: Mapping[str, float], speed: float) -> tuple[float, ...]:
+        def run() -> tuple[float, ...]:
+            value = self.computed(bridge, values, speed)
+            self.crossed = True
+            self._ran(bridge, values, speed)
+            return value
+
+        return self._remembered(self._key(bridge, values, speed), run)
+
+    def _ran(self, bridge: str, values: Mapping[str, float], speed: float) -> None:
+        """Count a crossing just made, and tell :attr:`progress`."""
+        self.runs += 1
+        if self.progress is not None:
+            shown = ", ".join(f"{k} {v:.4g}" for k, v in values.items())
+            self.progress(f"run {self.runs}: {BRIDGES[bridge].label} {speed} mph ({shown})")
+
+    def computed(
+        self, bridge: str, values: Mapping[str, float], what: float | str
+    ) -> tuple[float, ...]:
+        """One run made, neither cached nor stored: the crossing at ``what`` mph
+        (:meth:`factors`), or the static reading ``what`` (a quantity of
+        :data:`~railbridge.studies.calibrate_parameters.CRAWL_QUANTITIES`)."""
+        if not isinstance(what, str):
+            return self._crossing(bridge, values, what)
+        structure, train = self._built(bridge, values)
+        span = BRIDGES[bridge].span
+        if what == "rbm":
+            reading = "trough" if self.options.seats == "held" else "settlement"
+            return rigid_body_movement(structure, train, span, reading)
+        if what == "peak":
+            return crawl_peak(structure, train, span)
+        if what == "calib":
+            return calibration_deflection(structure, train, span)
+        raise ValueError(f"no model run reads {what!r}")
+
+    def _crossing(
+        self, bridge: str, values: Mapping[str, float], speed: float
+    ) -> tuple[float, ...]:
         """:meth:`factors` computed: one crossing."""
         structure, train = self._built(bridge, values)
         scenario = CrossingScenario(
@@ -372,48 +452,35 @@ class TrestleModel:
         midspan = 0.5 * (supports[index] + supports[index + 1])
         dlf = circuit_load_factors(crossing, index, CIRCUIT_HALF_WIDTH)
         ddf, troughs = net_factors(crossing, midspan)
-        self.runs += 1
-        if self.progress is not None:
-            shown = ", ".join(f"{k} {v:.4g}" for k, v in values.items())
-            self.progress(f"run {self.runs}: {BRIDGES[bridge].label} {speed} mph ({shown})")
         return (*ddf, *dlf, *troughs)
 
     def rigid_body_movement(self, bridge: str, values: Mapping[str, float]) -> tuple[float, ...]:
         """The crawl-speed rigid-body movement (m) per chord (:func:`rigid_body_movement`):
         the trough with held seats, the bents' settlement with elastic ones."""
-        reading = "trough" if self.options.seats == "held" else "settlement"
-        return self._crawl(
-            bridge,
-            values,
-            "rbm",
-            lambda structure, train, span: rigid_body_movement(structure, train, span, reading),
-        )
+        return self._static(bridge, values, "rbm")
 
     def crawl_peak(self, bridge: str, values: Mapping[str, float]) -> tuple[float, ...]:
         """The crawl-speed largest midspan displacement (m) per chord (:func:`crawl_peak`)."""
-        return self._crawl(bridge, values, "peak", crawl_peak)
+        return self._static(bridge, values, "peak")
 
-    def _crawl(
-        self,
-        bridge: str,
-        values: Mapping[str, float],
-        quantity: str,
-        compute: Callable[[Structure, Train, int], tuple[float, float]],
-    ) -> tuple[float, ...]:
-        def evaluate() -> tuple[float, ...]:
-            structure, train = self._built(bridge, values)
-            return compute(structure, train, BRIDGES[bridge].span)
-
-        return self._remembered(self._key(bridge, values, quantity), evaluate)
+    def _static(self, bridge: str, values: Mapping[str, float], quantity: str) -> tuple[float, ...]:
+        return self._remembered(
+            self._key(bridge, values, quantity), lambda: self.computed(bridge, values, quantity)
+        )
 
     def value(self, row: Row, values: Mapping[str, float]) -> float:
         """The model's value of ``row``."""
         side = SIDES.index(row.side)
-        if row.quantity == "rbm":
-            return self.rigid_body_movement(row.bridge, values)[side]
-        if row.quantity == "peak":
-            return self.crawl_peak(row.bridge, values)[side]
-        if row.quantity == "calib":
-            return self._crawl(row.bridge, values, "calib", calibration_deflection)[side]
+        if row.quantity in CRAWL_QUANTITIES:
+            return self._static(row.bridge, values, row.quantity)[side]
         factors = self.factors(row.bridge, values, row.speed)
         return factors[{"ddf": 0, "dlf": 2, "trough": 4}[row.quantity] + side]
+
+
+def _computed(
+    options: ModelOptions, job: tuple[int, str, dict[str, float], float | str]
+) -> tuple[int, tuple[float, ...]]:
+    """A worker's run of :meth:`TrestleModel.prefetch`: ``(index, bridge, values, what)`` to
+    ``(index, value)``, made by a model of ``options`` of its own (no cache, no store)."""
+    index, bridge, values, what = job
+    return index, TrestleModel(options).computed(bridge, values, what)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from railbridge.studies.calibrate.fitting import Fit, forward_gradient
+from railbridge.studies.calibrate.fitting import Fit, Prefetch, forward_gradient
 from railbridge.studies.calibrate.rows import Array, Prediction, Row
 
 
@@ -90,6 +90,8 @@ class Carried:
     fitted: Fit
     names: tuple[str, ...]
     residuals: Callable[[Mapping[str, float]], Array]
+    prefetch: Prefetch | None = None
+    """Given the points ``residuals`` is about to be evaluated at (:func:`fit`'s)."""
 
 
 def prediction_covariance(
@@ -99,12 +101,14 @@ def prediction_covariance(
     bounds: Mapping[str, tuple[float, float]],
     carried: Carried | None = None,
     gradient: Array | None = None,
+    prefetch: Prefetch | None = None,
 ) -> Array:
     """The covariance of the rows ``evaluate(values)`` that ``fitted``'s parameters imply, by
     the delta method: ``P = A C Aᵀ``, with ``A`` the rows' forward-difference gradient in the
     fitted parameters (:func:`forward_gradient`; ``gradient`` when it is already computed)
     and ``C`` their covariance. ``bounds`` holds every parameter stepped, the carried ones
-    included.
+    included. ``prefetch`` is given the points ``evaluate`` is about to be evaluated at
+    (:func:`fit`'s).
 
     With ``carried`` the parameters ``θ₂`` of ``fitted`` were fitted with others, ``c``,
     held at an earlier fit's values, whose covariance ``C_c`` the earlier fit estimated from
@@ -127,7 +131,7 @@ def prediction_covariance(
     if own is None:
         return unknown
     if gradient is None:
-        gradient = forward_gradient(evaluate, values, fitted.names, fitted.steps, bounds)
+        gradient = forward_gradient(evaluate, values, fitted.names, fitted.steps, bounds, prefetch)
     gradient = np.asarray(gradient, dtype=float)
     bad = ~(np.isfinite(base) & np.all(np.isfinite(gradient), axis=1))
     terms = [(gradient, own)]
@@ -137,9 +141,13 @@ def prediction_covariance(
             return unknown
         index = [carried.fitted.names.index(n) for n in carried.names]
         steps = [carried.fitted.steps[i] for i in index]
-        direct = forward_gradient(evaluate, values, carried.names, steps, bounds)
-        through = forward_gradient(carried.residuals, values, fitted.names, fitted.steps, bounds)
-        moved = forward_gradient(carried.residuals, values, carried.names, steps, bounds)
+        direct = forward_gradient(evaluate, values, carried.names, steps, bounds, prefetch)
+        through = forward_gradient(
+            carried.residuals, values, fitted.names, fitted.steps, bounds, carried.prefetch
+        )
+        moved = forward_gradient(
+            carried.residuals, values, carried.names, steps, bounds, carried.prefetch
+        )
         if not (np.all(np.isfinite(through)) and np.all(np.isfinite(moved))):
             return unknown  # the refit's response to what it carries is not known
         bad |= ~np.all(np.isfinite(direct), axis=1)
