@@ -361,14 +361,16 @@ class TrestleModel:
                     wanted.setdefault(key, (row.bridge, dict(values), what))
         if len(wanted) < 2:
             return
-        keys = list(wanted)
+        # the longest first, so that the workers end together
+        keys = sorted(wanted, key=lambda k: _duration(wanted[k][2]), reverse=True)
         crossings = [k for k in keys if not isinstance(wanted[k][2], str)]
         if crossings and not self.crossed:
-            # load the kernels here once, not in every worker forked from here
-            bridge, values, speed = wanted[crossings[0]]
+            # load the kernels here once, on the shortest crossing, not in every worker
+            # forked from here
+            bridge, values, speed = wanted[crossings[-1]]
             if not isinstance(speed, str):
                 self.factors(bridge, values, speed)
-            keys.remove(crossings[0])
+            keys.remove(crossings[-1])
         jobs = [(index, *wanted[key]) for index, key in enumerate(keys)]
         for index, value in run_in_pool(
             functools.partial(_computed, self.options), jobs, self.workers
@@ -484,3 +486,9 @@ def _computed(
     ``(index, value)``, made by a model of ``options`` of its own (no cache, no store)."""
     index, bridge, values, what = job
     return index, TrestleModel(options).computed(bridge, values, what)
+
+
+def _duration(what: float | str) -> float:
+    """A run's length, relatively, to order a batch of them: a crossing's steps go as 1/speed
+    (the train's length and the structure's over its speed), a static reading is short."""
+    return 0.0 if isinstance(what, str) else 1.0 / max(float(what), 1e-9)
