@@ -355,7 +355,7 @@ class TrestleModel:
         wanted: dict[tuple[object, ...], tuple[str, dict[str, float], float | str]] = {}
         for values in points:
             for row in rows:
-                what = row.quantity if row.quantity in CRAWL_QUANTITIES else row.speed
+                what = _run_of(row)
                 key = self._key(row.bridge, values, what)
                 if key not in self.cache and repr(key) not in self.stored:
                     wanted.setdefault(key, (row.bridge, dict(values), what))
@@ -473,9 +473,10 @@ class TrestleModel:
     def value(self, row: Row, values: Mapping[str, float]) -> float:
         """The model's value of ``row``."""
         side = SIDES.index(row.side)
-        if row.quantity in CRAWL_QUANTITIES:
-            return self._static(row.bridge, values, row.quantity)[side]
-        factors = self.factors(row.bridge, values, row.speed)
+        what = _run_of(row)
+        if isinstance(what, str):
+            return self._static(row.bridge, values, what)[side]
+        factors = self.factors(row.bridge, values, what)
         return factors[{"ddf": 0, "dlf": 2, "trough": 4}[row.quantity] + side]
 
 
@@ -486,6 +487,13 @@ def _computed(
     ``(index, value)``, made by a model of ``options`` of its own (no cache, no store)."""
     index, bridge, values, what = job
     return index, TrestleModel(options).computed(bridge, values, what)
+
+
+def _run_of(row: Row) -> float | str:
+    """The run a row is read from, as its key names it: the static reading of a crawl
+    quantity (:data:`~railbridge.studies.calibrate_parameters.CRAWL_QUANTITIES`), else the
+    crossing at the row's speed (mph)."""
+    return row.quantity if row.quantity in CRAWL_QUANTITIES else row.speed
 
 
 def _duration(what: float | str) -> float:
