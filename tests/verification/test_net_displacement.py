@@ -35,11 +35,11 @@ EI = 2.0e9  # N m^2
 P = 100e3  # N
 
 
-def two_forces_static(spacing: float, step: float) -> Crossing:
-    """Two forces ``P`` ``spacing`` apart crossing a simple span, each instant the static
-    solution (speed 1 m/s: the leading force is at ``time`` m)."""
+def two_forces_static(spacing: float, step: float, loads: tuple[float, float] = (P, P)) -> Crossing:
+    """Two forces (``loads``, by default ``P`` each) ``spacing`` apart crossing a simple span,
+    each instant the static solution (speed 1 m/s: the leading force is at ``time`` m)."""
     structure = beam_structure((LENGTH,), elements=8, flexural_rigidity=EI, single_beam=True)
-    train = moving_forces([P, P], [spacing], G)
+    train = moving_forces(list(loads), [spacing], G)
     system = couple(build_structure(structure), vehicle_blocks(train, G))
     chords, wheels = system.structure, system.wheels
     # Integer multiples of the step, so that the instants at whole metres are exact.
@@ -181,6 +181,31 @@ def test_a_circuit_reads_the_triangle_weighted_mean_of_a_wheel_force(
     # A zone shorter than a step's travel reads each wheel at the instant nearest midspan
     # (at most half a millimetre off it: cos(2π 0.5 mm / λ) = 1 - 5e-5).
     assert circuit_load_factors(run, 0, 1e-6) == pytest.approx((1.35, 1.5), abs=1e-4)
+
+
+def test_a_circuit_dlf_is_the_ratio_of_the_largest_loads_not_the_largest_ratio(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Table 5.7A's DLF is ``L_d / L_crawl`` of Table 5.7's maximum loads: the largest wheel
+    load at speed over the largest at crawl, the static load of the heaviest wheel. With a
+    heavy wheel raised by 10 % and a wheel of a quarter of its load raised by 50 %, that is
+    1.10, where the largest of the wheels' own ratios would be 1.50 (the light wheel's
+    1.5 P/4 is below the heavy one's 1.1 P). The forces are constant along the span, so a
+    circuit reads them exactly (to rounding: 1e-12)."""
+    run = two_forces_static(3.0, 1e-3, loads=(P, P / 4))
+    wheels = run.system.wheels
+    # per wheel (rails 1, 2, 1, 2): the heavy axle first, raised by 10 %, the light by 50 %
+    raised = np.array([1.1, 1.1, 1.5, 1.5])
+    assert wheels.static_load[0] == pytest.approx(4.0 * wheels.static_load[2])
+
+    def force(self: Crossing) -> np.ndarray:
+        return np.broadcast_to(self.system.wheels.static_load * raised, (self.time.size, 4))
+
+    monkeypatch.setattr(Crossing, "contact_force", force)
+    assert circuit_load_factors(run, 0, 0.1) == pytest.approx((1.1, 1.1), abs=1e-12)
+    # with the light wheel above the heavy one's load, it decides: 4.8 (P/4) / P = 1.2
+    raised[2:] = 4.8
+    assert circuit_load_factors(run, 0, 0.1) == pytest.approx((1.2, 1.2), abs=1e-12)
 
 
 def test_a_circuit_zone_must_be_a_positive_length() -> None:

@@ -356,12 +356,16 @@ def circuit_load_factors(
     duration is provided from each passing wheel"), and the reduction takes each wheel's load
     as the amplitude of the best-fitting triangle. For a model wheel whose filtered contact
     force is ``F(t)`` that amplitude is ``Σ F h² / Σ h²`` over the instants the wheel is in
-    the zone, ``h = 1 - |x - x_m| / half_width`` the triangle; the DLF is the largest over the
-    rail's wheels of that load over the wheel's static load (NaN for a rail no wheel
-    crosses). A wheel whose passage falls between two time steps (a zone shorter than one
-    step's travel) is read at the instant nearest midspan. :func:`midspan_load_factors` is
-    the largest force within a quarter span instead, which also counts the oscillation peaks
-    a circuit never sees.
+    the zone, ``h = 1 - |x - x_m| / half_width`` the triangle. The DLF is the largest of
+    those loads over the rail's wheels over the largest static load among them (NaN for a
+    rail no wheel crosses): Table 5.7A's ``L_d / L_crawl``, the ratio of the maximum loads of
+    Table 5.7 at speed and at crawl, as ``railbridge field calibrate --records`` reduces a
+    record (the largest wheel load of a run over the crawl run's), not the largest of the
+    wheels' own ratios, which a light wheel's small load can decide (a caboose's 34 kN
+    against a locomotive's 140 kN). A wheel whose passage falls between two time steps (a
+    zone shorter than one step's travel) is read at the instant nearest midspan.
+    :func:`midspan_load_factors` is the largest force within a quarter span instead, which
+    also counts the oscillation peaks a circuit never sees.
     """
     if not (np.isfinite(half_width) and half_width > 0.0):
         raise InputError("half_width", half_width, "a positive length in m")
@@ -375,12 +379,15 @@ def circuit_load_factors(
     weight[nearest[empty], columns[empty]] = 1.0
     crossed = (positions.min(axis=0) <= midspan) & (positions.max(axis=0) >= midspan)
     loads = (weight * filtered).sum(axis=0) / weight.sum(axis=0)
-    ratio = loads / wheels.static_load
-    first, second = (ratio[crossed & (wheels.rail == rail)] for rail in (1, 2))
-    return (
-        float(first.max()) if first.size else math.nan,
-        float(second.max()) if second.size else math.nan,
-    )
+    factors = []
+    for rail in (1, 2):
+        chosen = crossed & (wheels.rail == rail)
+        factors.append(
+            float(loads[chosen].max() / wheels.static_load[chosen].max())
+            if np.any(chosen)
+            else math.nan
+        )
+    return factors[0], factors[1]
 
 
 def _ratio(dynamic: float, static: float) -> float:

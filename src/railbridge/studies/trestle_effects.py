@@ -34,6 +34,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
+from railbridge.io.units import INCH, PSI, to_si
 from railbridge.model import THESIS_GRAVITY
 from railbridge.model.crossing import CrossingScenario
 from railbridge.model.structure import RIGID, Chord, Rail, StringerLine, Structure, Track
@@ -42,10 +43,10 @@ from railbridge.presets import load_train
 from railbridge.presets.structures import load_structure
 from railbridge.results.factors import summarise
 from railbridge.solve.crossing import simulate_crossing
+from railbridge.thesis.field_tables import field_tables
 
 Array = NDArray[np.float64]
 MPH = 0.44704
-PSI = 6894.757293168
 #: The measured span of each trestle preset (index in its spans) and its approach modulus
 #: (Table 3.9, bridge approach, lb/in per in of rail).
 BRIDGES = {
@@ -55,7 +56,18 @@ BRIDGES = {
 #: Rail–chord deck stiffness per unit length (N/m per m): an 8 x 8 in tie on the stringers
 #: at 12 in (open deck) and a ballast layer on planks (ballast deck); both assumed.
 DECK_STIFFNESS = {"uppal1990-open-deck-trestle": 3.3e8, "uppal1990-ballast-deck-trestle": 1.0e8}
-RAIL = Rail(flexural_rigidity=5.46e6, mass_per_length=60.0)  # 115 RE: I = 65.6 in^4
+_RAIL_SECTION = field_tables()["table_3_9"]
+#: The test track's rail: jointed 85 lb rail (Section 3.2) of the section Table 3.9's track
+#: moduli were reduced with (I = 29.49 in^4, E = 29e6 psi, EI = 2.45e6 N m^2), so that the
+#: modulus under it is the one the calibration tests measured; its mass is the rail's own
+#: 85 lb/yd (42.2 kg/m), the ties' not added (on the deck they are in the chords' dead load).
+RAIL = Rail(
+    flexural_rigidity=_RAIL_SECTION["rail_modulus_psi"]
+    * PSI
+    * _RAIL_SECTION["rail_moment_of_inertia_in4"]
+    * INCH**4,
+    mass_per_length=to_si("rail mass", "85 lb/yd", "mass_per_length"),
+)
 
 
 @dataclass(frozen=True)

@@ -25,11 +25,15 @@ train passes over midspan, Section 5.1.3) over the same of its quasi-static hist
 (:func:`net_ddf`); its DLF is what a shear-load circuit at the measured span's midspan
 reads (:func:`~railbridge.results.factors.circuit_load_factors`: each wheel's filtered
 contact force averaged over the circuit's few-inch triangular influence zone, Section 3.4.1,
-as ``field reduce`` reads a record), not the largest force within a quarter span that
-:func:`railbridge.results.factors.summarise` reports; its
-rigid-body movement is the largest quasi-static mean settlement of the measured span's two
-bents under train 2's static wheel loads (:func:`rigid_body_movement`), and its crawl peak
-the largest quasi-static midspan displacement (:func:`crawl_peak`).
+as ``field reduce`` reads a record, the largest of them over the largest static wheel load,
+as Table 5.7A divides Table 5.7's maximum loads), not the largest force within a quarter
+span that :func:`railbridge.results.factors.summarise` reports; its rigid-body movement is,
+with held seats, the least midspan displacement while the train passes (at speed, the
+``trough``; at crawl, the same of the quasi-static path) and, with elastic seats, the
+largest quasi-static mean settlement of the measured span's two bents under train 2's static
+wheel loads (:func:`rigid_body_movement`); its crawl peak is the largest quasi-static midspan
+displacement (:func:`crawl_peak`), and its calibration test the static midspan deflection
+under the jacked wheel load (:func:`calibration_deflection`).
 
 The parameters (:data:`PARAMETERS`) are physical and map onto the preset structure and the
 train by :func:`apply`. Residuals are relative, ``(model - measured) / measured``. The

@@ -1,4 +1,8 @@
-"""TODO fit"""
+"""The bounded least squares of a calibration (:func:`fit`): relative residuals, a
+forward-difference Jacobian on the fit's own steps, descents from the start and from screened
+points (:func:`screening_points`), the Gauss–Newton covariance with its identifiability
+warnings (:func:`covariance`), and the gradient of any model output on the same steps
+(:func:`forward_gradient`)."""
 
 from __future__ import annotations
 

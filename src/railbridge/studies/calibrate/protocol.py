@@ -78,8 +78,9 @@ def validation_protocol(
     the second.
 
     Each fit starts from ``start`` over :data:`PROTOCOL_START` (with held seats, for the
-    parameters fitted) over the presets; *before* is the model at ``start`` over the
-    presets."""
+    parameters fitted) over the presets, but for (b)'s refit on S2, which starts from S3's
+    fitted values: the transfer changes S3's calibrated model only as far as S2's own
+    measurements ask. *before* is the model at ``start`` over the presets."""
     dynamic = [q for q in quantities if q not in CRAWL_QUANTITIES]
     static = [q for q in quantities if q in CRAWL_QUANTITIES]
     results = []
@@ -165,7 +166,8 @@ def _transfer(
 ) -> list[Calibration]:
     """Protocol (b) (:func:`validation_protocol`): the fit on S3, then, when S2 measured some
     of ``names`` (:data:`TRANSFER_REFIT`), their refit to S2's own rows and the prediction
-    of S2. The refit runs from each other minimum of S3's fit as well, and its predictions
+    of S2. The refit starts from S3's fitted values (``calibration.json`` records them as its
+    parameters' ``start``). It runs from each other minimum of S3's fit as well, and its predictions
     there join the prediction's ``alternatives``: the choice among S3's minima is carried
     into S2's. ``descent`` holds :func:`calibrate`'s ``max_evaluations``, ``screen`` and
     ``starts``."""
