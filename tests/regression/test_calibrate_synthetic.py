@@ -10,12 +10,13 @@ those errors must be small enough to say something (under 30 % of the value). Δ
 the test short: the truth and the fit use the same model, so the discretisation cancels.
 
 The model's DLF is read as the shear-load circuit reads it (a wheel's force over a few inches
-at midspan, :func:`~railbridge.results.factors.circuit_load_factors`), which depends on the
-span's damping less than the largest force within a quarter span did (S3 at 50 mph, EI 0.85,
-fixity 0.4, damping 0.1 to 0.6 of the measured ratio: 1.029 to 1.021 against 1.114 to
-1.056). With all three parameters free the single descent from the preset then stops in a
-second minimum (damping 0.115, EI 0.816, fixity 0.536; rms 0.016 against the truth's 0.004,
-with a ridge of 0.0185 between them on the straight line), so that case is fitted as the
+at midspan, :func:`~railbridge.results.factors.circuit_load_factors`, the largest over the
+largest static wheel load as Table 5.7A divides), which depends on the span's damping less
+than the largest force within a quarter span did (S3 at 50 mph, EI 0.85, fixity 0.4,
+damping 0.1 to 0.6 of the measured ratio: 1.029 to 1.020 against 1.114 to 1.056). With all
+three parameters free the single descent from the preset then stops in a second minimum
+(damping 0.093, EI 0.795, fixity 0.561; rms 0.020 against the truth's 0.004, with a ridge
+of 0.032 between them on the straight line), so that case is fitted as the
 protocol's multi-start is (:func:`~railbridge.studies.calibrate.fit` with ``screen`` and
 ``starts``), which keeps the descent of least residual.
 """

@@ -17,9 +17,12 @@ stands for the converged value (the 0.25 ms run is within 0.0016 of it):
   about four, as the second order of the crossing's integrator (generalized-α, ρ∞ = 0.8;
   Chung and Hulbert 1993) says it should, where a first-order error (a seat's law
   lagging a step) would only halve it, to about 0.007;
-- the DLF within 0.01 at both steps (measured 0.003 and 0.0045): the circuit's reading,
-  the filtered force averaged over the few samples a ±4 in zone holds (nine at 1 ms and
-  50 mph), scatters by a few thousandths with the step rather than trending.
+- the DLF within the same bounds, 0.02 at 1 ms and 0.006 at 0.5 ms (measured 0.0133 and
+  0.0035: 1.053, 1.063, 1.066 and 1.066 on the left rail at 1, 0.5, 0.25 and 0.125 ms),
+  converging at the same second order. Read as Table 5.7A divides, the largest load over
+  the largest static one, it is a locomotive wheel's; the largest of the wheels' own ratios,
+  the previous release's reading, was a light wheel's and scattered by a few thousandths
+  with the step (0.003 and 0.0045 off) rather than trending.
 """
 
 from __future__ import annotations
@@ -57,7 +60,7 @@ def factors() -> dict[float, tuple[float, ...]]:
 
 
 @pytest.mark.parametrize(
-    ("step", "ddf_bound", "dlf_bound"), [(1e-3, 0.02, 0.01), (DEFAULT_TIME_STEP, 0.006, 0.01)]
+    ("step", "ddf_bound", "dlf_bound"), [(1e-3, 0.02, 0.02), (DEFAULT_TIME_STEP, 0.006, 0.006)]
 )
 def test_the_predicted_factors_converge_with_the_time_step(
     factors: dict[float, tuple[float, ...]], step: float, ddf_bound: float, dlf_bound: float
@@ -70,8 +73,10 @@ def test_the_predicted_factors_converge_with_the_time_step(
 
 #: (a) S2's end of least residual in the 1 ms multi-start (docs/calibration.md, "The time
 #: step"): weakly damped (0.067 of the measured ratio) and stiff (EI 2.14). Its 50 mph DLF
-#: is 1.224 and 1.236 at 1 ms, 1.178 and 1.189 at 0.5 ms, and settles near 1.115 only below
-#: 0.1 ms (1.119 and 1.117 at 0.0625 and 0.03125 ms on the left rail).
+#: (Table 5.7A's division) is 1.014 at 1 ms, 0.995 at 0.5 and 0.25 ms and 0.994 at 0.125 ms,
+#: its DDF 1.199 / 1.203 (left / right) at 1 ms and 1.178 / 1.186 at 0.5 ms. (The largest
+#: of the wheels' own ratios, the previous release's DLF, was 1.224 and 1.236 at 1 ms, 1.178
+#: and 1.189 at 0.5 ms, and settled near 1.115 only below 0.1 ms: a light wheel's.)
 WEAKLY_DAMPED_A_S2 = {
     "bent_stiffness": 0.609,
     "bent_play": 1.7215,
@@ -89,16 +94,17 @@ def _predicted_at(model: TrestleModel, values: dict[str, float]) -> list[Predict
 
 def test_the_calibration_warns_when_halving_the_step_moves_its_predictions() -> None:
     """The step check (:func:`~railbridge.studies.calibrate.step_check`) of a calibration at
-    1 ms: at the weakly damped end the DLF moves by 3.8 % when the step is halved (1.236 to
-    1.189 on the right rail), above the 1 % tolerance, and the calibration says so; at the
-    single descent's end (damping 0.204) every row moves by less than 1 % (the DDF by 0.8 %,
-    1.195 to 1.205), and it does not."""
+    1 ms: at the weakly damped end the DLF moves by 1.8 % when the step is halved (1.014 to
+    0.995, on each rail to within 0.01 %, so either may be named), above the 1 % tolerance,
+    and the calibration says so; at the single descent's end (damping 0.204) every row moves
+    by less than 1 % (the DLF by 0.93 %, 1.053 to 1.063; the DDF by 0.8 %, 1.195 to 1.205),
+    and it does not."""
     model = TrestleModel(ModelOptions(time_step=1e-3))
     weak = step_check(model, _predicted_at(model, WEAKLY_DAMPED_A_S2), WEAKLY_DAMPED_A_S2)
     assert weak is not None and weak.time_step == pytest.approx(5e-4)
-    assert 0.03 < weak.largest_change < 0.05, weak
-    assert weak.row == "S2 DLF right 50 mph"
-    assert "0.5 ms" in weak.warning() and "S2 DLF right 50 mph" in weak.warning()
+    assert 0.015 < weak.largest_change < 0.025, weak
+    assert weak.row in ("S2 DLF left 50 mph", "S2 DLF right 50 mph")
+    assert "0.5 ms" in weak.warning() and weak.row in weak.warning()
     single = step_check(model, _predicted_at(model, FIT_A_S2), FIT_A_S2)
     assert single is not None and single.largest_change < STEP_CHECK_TOLERANCE, single
 
