@@ -441,6 +441,28 @@ def test_the_model_revision_digests_the_whole_package(monkeypatch: pytest.Monkey
     assert all(root in p.parents for p in read)
 
 
+def test_the_model_revision_leaves_out_caches(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """A cache inside the package (``__pycache__``, or a hidden folder such as the
+    ``.mypy_cache`` a type checker leaves) is not code: it must not change the digest and
+    throw away the stored runs, while any change to a file of the package must."""
+    import railbridge
+    from railbridge.studies.calibrate import model_revision
+
+    (tmp_path / "solve").mkdir()
+    (tmp_path / "__init__.py").write_text("")
+    (tmp_path / "solve" / "step.py").write_text("STEP = 1\n")
+    monkeypatch.setattr(railbridge, "__file__", str(tmp_path / "__init__.py"))
+    clean = model_revision.__wrapped__()
+    for cache in ("__pycache__", ".mypy_cache", "solve/.ruff_cache"):
+        (tmp_path / cache).mkdir()
+        (tmp_path / cache / "entry.json").write_text("{}")
+    assert model_revision.__wrapped__() == clean
+    (tmp_path / "solve" / "step.py").write_text("STEP = 2\n")
+    assert model_revision.__wrapped__() != clean
+
+
 def test_the_module_refuses_an_unknown_case_in_one_line() -> None:
     """``python -m railbridge.studies.calibrate`` takes the protocol's cases a, b and c;
     another is refused in one line naming it, before any model runs."""

@@ -464,8 +464,7 @@ def test_prediction_errors_match_the_scatter_of_refitted_predictions() -> None:
 
 
 def test_no_prediction_error_where_the_fit_cannot_give_one() -> None:
-    """A parameter on a bound (its uncertainty means nothing) or a row that is not finite
-    gives NaN, not a number that looks like an answer."""
+    """A row that is not finite gives NaN, not a number that looks like an answer."""
     from railbridge.studies.calibrate import prediction_error
 
     def line(values: Mapping[str, float], row: Row) -> float:
@@ -481,11 +480,45 @@ def test_no_prediction_error_where_the_fit_cannot_give_one() -> None:
     assert np.isnan(
         prediction_error(lambda v: np.nan, free, free.parameters, {"a": (0, 5), "b": (-5, 5)})
     )
-    pinned = fit(line, data, ["a", "b"], {"a": 1.0, "b": 0.1}, {"a": (0.0, 5.0), "b": (0.0, 0.1)})
+
+
+def test_a_parameter_on_a_bound_is_held_there_for_the_others_errors() -> None:
+    """The line ``a + b s`` with ``b`` bounded below its value ends with ``b`` on its bound.
+    Its own error and correlations are NaN; ``a``'s error is the one conditional on ``b``
+    held at 0.1, the closed form of linear least squares in ``a`` alone on the relative
+    residuals ``(a + b s)/m - 1``: ``σ_a² = s² / Σ(1/m_i²)``, ``s² = Σr²/(m - 2)`` (both
+    parameters were fitted, so two degrees of freedom are spent). The fit's Jacobian is a
+    forward difference of a linear model, exact to rounding: 1e-6. A prediction of ``a``
+    has that error, and one of ``b`` none (0: held, it moves nothing)."""
+    from railbridge.studies.calibrate import parameter_covariance, prediction_error
+
+    def line(values: Mapping[str, float], row: Row) -> float:
+        return values["a"] + values["b"] * SPEED[row]
+
+    rng = np.random.default_rng(5)
+    truth = {"a": 1.0, "b": 0.3}
+    data = [Measured(r, line(truth, r) * (1 + 0.01 * rng.standard_normal()), np.nan) for r in ROWS]
+    bounds = {"a": (0.0, 5.0), "b": (0.0, 0.1)}
+    pinned = fit(line, data, ["a", "b"], {"a": 1.0, "b": 0.1}, bounds)
     assert pinned.on_bound == ("b",)
-    assert np.isnan(
-        prediction_error(lambda v: v["a"], pinned, pinned.parameters, {"a": (0, 5), "b": (0, 0.1)})
+    assert pinned.values[1] == pytest.approx(0.1, abs=1e-6)
+    measured = np.array([d.measured for d in data])
+    residuals = np.array([line(pinned.parameters, d.row) for d in data]) / measured - 1.0
+    variance = float(residuals @ residuals) / (len(data) - 2)
+    expected = math.sqrt(variance / float(np.sum(1.0 / measured**2)))
+    assert pinned.standard_errors[0] == pytest.approx(expected, rel=1e-6)
+    assert math.isnan(pinned.standard_errors[1])
+    assert math.isnan(pinned.correlation[0][1]) and math.isnan(pinned.correlation[1][0])
+    assert any("conditional on it held there" in w for w in pinned.warnings)
+    cov = parameter_covariance(pinned)
+    assert cov is not None and cov[1, 1] == 0.0 and cov[0, 1] == 0.0
+    assert prediction_error(lambda v: v["a"], pinned, pinned.parameters, bounds) == (
+        pytest.approx(expected, rel=1e-6)
     )
+    assert prediction_error(lambda v: v["b"], pinned, pinned.parameters, bounds) == 0.0
+    both = fit(line, data, ["a", "b"], {"a": 0.5, "b": 0.1}, {"a": (0.0, 0.5), "b": (0.0, 0.1)})
+    assert both.on_bound == ("a", "b") and np.all(np.isnan(both.standard_errors))
+    assert parameter_covariance(both) is None
 
 
 @pytest.mark.parametrize("kind", ["pile", "track"])
@@ -1116,17 +1149,18 @@ def test_pooled_errors_match_the_scatter_of_left_out_predictions() -> None:
 
 
 def test_pooled_errors_are_nan_without_a_covariance_and_refuse_carried_fits() -> None:
-    """A fit without a covariance (a parameter on a bound) or without its Jacobian leaves the
-    pooled rows without errors; a calibration that carries an earlier fit's values is
+    """A fit without a covariance (its errors not estimated) or without its Jacobian leaves
+    the pooled rows without errors; a calibration that carries an earlier fit's values is
     refused, its errors holding a covariance the joint one does not relate, and so is a fit
     that holds a row twice (rows are paired by equality)."""
     from railbridge.studies.calibrate import joint_covariance, pooled_covariance
 
     calibrations = _left_out(np.random.default_rng(31), 0.01)
-    bounded = [
-        replace(calibrations[0], fitted=replace(calibrations[0].fitted, on_bound=("damping",)))
-    ]
-    assert np.all(np.isnan(pooled_covariance(bounded + calibrations[1:])))
+    unknown = replace(
+        calibrations[0].fitted, standard_errors=(math.nan,) * len(calibrations[0].fitted.names)
+    )
+    bounded = [replace(calibrations[0], fitted=unknown), *calibrations[1:]]
+    assert np.all(np.isnan(pooled_covariance(bounded)))
     with pytest.raises(ValueError, match="carried"):
         pooled_covariance([replace(calibrations[0], carried=("damping",))])
     assert pooled_covariance([]).shape == (0, 0)
@@ -1139,8 +1173,9 @@ def test_pooled_errors_are_nan_without_a_covariance_and_refuse_carried_fits() ->
 
 
 def test_a_carried_fit_without_a_covariance_is_said_to_leave_no_errors() -> None:
-    """Protocol (b) with S3's fit ending a parameter on a bound: S2's predictions have no
-    standard errors, and the calibration says why in one warning naming what it carries."""
+    """Protocol (b) with S3's fit without a covariance (its errors not estimated): S2's
+    predictions have no standard errors, and the calibration says why in one warning naming
+    what it carries."""
     from types import SimpleNamespace
 
     from railbridge.studies.calibrate import calibrate
@@ -1158,11 +1193,66 @@ def test_a_carried_fit_without_a_covariance_is_said_to_leave_no_errors() -> None
         start=dict(first.fitted.parameters) | {"chord_ei": 1.0},
         bounds={"bent_stiffness": (0.1, 5.0), "damping": (0.05, 5.0), "chord_ei": (0.3, 3.0)},
         check_step=False,
-        carried_from=replace(first.fitted, on_bound=("damping",)),
+        carried_from=replace(first.fitted, standard_errors=(math.nan, math.nan)),
     )
     assert math.isnan(again.predicted[0].after_standard_error)
     (note,) = [w for w in again.warnings if "no standard errors" in w]
     assert "bent_stiffness, damping" in note and again.carried == ("bent_stiffness", "damping")
+
+
+def test_a_carried_parameter_on_a_bound_is_held_there() -> None:
+    """Protocol (b) with S3's fit ending ``damping`` on its bound (0.05-0.9, where the rows
+    want about 1): the carried damping is held at 0.9 and carries no variance, and
+    ``bent_stiffness``, the other carried value, does not reach S2's rows. The prediction's
+    variance is then the refit's own share alone, ``w² C_b`` (the closed form of
+    :func:`test_carried_parameters_give_the_two_step_covariance_in_closed_form` without its
+    carried term; linear, so exact to rounding: 1e-6), and the calibration says the errors
+    are conditional on damping held at its bound."""
+    from types import SimpleNamespace
+
+    from railbridge.studies.calibrate import calibrate, defaults
+
+    rng = np.random.default_rng(43)
+    truth = defaults() | {"bent_stiffness": 1.0, "damping": 1.0, "chord_ei": 1.0}
+    model = SimpleNamespace(
+        prefetch=_made_one_by_one, value=_two_step_value, options=SimpleNamespace(model="pile")
+    )
+
+    def rows(chosen: list[Row], noise: float) -> list[Measured]:
+        return [
+            Measured(r, _two_step_value(r, truth) * (1 + noise * rng.standard_normal()), np.nan)
+            for r in chosen
+        ]
+
+    bounds = {"bent_stiffness": (0.1, 5.0), "damping": (0.05, 0.9), "chord_ei": (0.3, 3.0)}
+    first = calibrate(
+        model,  # type: ignore[arg-type]
+        ["bent_stiffness", "damping"],
+        rows(FIRST_ROWS, 0.01),
+        [],
+        start=truth | {"damping": 0.5},
+        bounds=bounds,
+        check_step=False,
+    )
+    assert first.fitted.on_bound == ("damping",)
+    assert np.isfinite(first.fitted.standard_errors[0])
+    second = calibrate(
+        model,  # type: ignore[arg-type]
+        ["chord_ei"],
+        rows(SECOND_ROWS, 0.01),
+        [Measured(TARGET, 2.0, np.nan)],
+        start=truth | first.fitted.parameters,
+        bounds=bounds,
+        check_step=False,
+        carried_from=first.fitted,
+    )
+    measured = np.array([d.measured for d in second.fitted_on])
+    jacobian = np.array([U[r] for r in SECOND_ROWS]) / measured
+    residuals = np.array(second.fitted.residuals)
+    own = float(residuals @ residuals) / (len(SECOND_ROWS) - 1) / float(jacobian @ jacobian)
+    assert second.prediction_covariance[0][0] == pytest.approx(W**2 * own, rel=1e-6)
+    (note,) = [w for w in second.warnings if "conditional on" in w]
+    assert "damping held at the bound" in note
 
 
 def test_prefetched_runs_are_the_ones_made_one_by_one(tmp_path: Path) -> None:

@@ -531,14 +531,18 @@ def print_calibration(result: Any) -> None:
         f"rms relative residual {fitted.rms_residual:.4f}"
     )
     for name, value, error in zip(fitted.names, fitted.values, fitted.standard_errors, strict=True):
-        print(f"  {name:16s} {value:10.4g} +/- {error:<10.3g} {PARAMETERS[name].unit}")
-    if len(fitted.names) > 1:
+        spread = "on a bound" if name in fitted.on_bound else f"+/- {error:<6.3g}"
+        print(f"  {name:16s} {value:10.4g} {spread:14s} {PARAMETERS[name].unit}")
+    free = [i for i, name in enumerate(fitted.names) if name not in fitted.on_bound]
+    if len(free) > 1:  # a parameter held on its bound has no correlation
         print(
-            "  correlation: "
+            "  correlation"
+            + (f" (with {', '.join(fitted.on_bound)} held)" if fitted.on_bound else "")
+            + ": "
             + "; ".join(
                 f"{fitted.names[i]}/{fitted.names[j]} {fitted.correlation[i][j]:+.3f}"
-                for i in range(len(fitted.names))
-                for j in range(i + 1, len(fitted.names))
+                for a, i in enumerate(free)
+                for j in free[a + 1 :]
             )
         )
     for line in result.warnings:

@@ -47,16 +47,18 @@ from railbridge.thesis.field_tables import field_tables
 
 Array = NDArray[np.float64]
 MPH = 0.44704
+_RAIL_SECTION = field_tables()["table_3_9"]
+_APPROACH = {row["case"]: row["modulus_psi"] for row in _RAIL_SECTION["rows"]}
 #: The measured span of each trestle preset (index in its spans) and its approach modulus
-#: (Table 3.9, bridge approach, lb/in per in of rail).
+#: (Table 3.9, bridge approach, lb/in per in of rail: 1124.38 open deck, 944.30 ballast
+#: deck).
 BRIDGES = {
-    "uppal1990-open-deck-trestle": ("S2", 1, 1124.38),
-    "uppal1990-ballast-deck-trestle": ("S3", 1, 944.30),
+    "uppal1990-open-deck-trestle": ("S2", 1, _APPROACH["ODB approach"]),
+    "uppal1990-ballast-deck-trestle": ("S3", 1, _APPROACH["BDB approach"]),
 }
 #: Rail–chord deck stiffness per unit length (N/m per m): an 8 x 8 in tie on the stringers
 #: at 12 in (open deck) and a ballast layer on planks (ballast deck); both assumed.
 DECK_STIFFNESS = {"uppal1990-open-deck-trestle": 3.3e8, "uppal1990-ballast-deck-trestle": 1.0e8}
-_RAIL_SECTION = field_tables()["table_3_9"]
 #: The test track's rail: jointed 85 lb rail (Section 3.2) of the section Table 3.9's track
 #: moduli were reduced with (I = 29.49 in^4, E = 29e6 psi, EI = 2.45e6 N m^2), so that the
 #: modulus under it is the one the calibration tests measured; its mass is the rail's own

@@ -79,8 +79,9 @@ class Calibration:
     """The parameters held at an earlier fit's values whose covariance is carried into the
     predictions (protocol (b))."""
     notes: tuple[str, ...] = ()
-    """What the calibration says of its predictions' errors beyond the fit's warnings (that
-    they have none because the fit they carry values from has no covariance)."""
+    """What the calibration says of its predictions' errors beyond the fit's warnings: that
+    they have none because the fit they carry values from has no covariance, or that they
+    are conditional on parameters held at a bound."""
 
     @property
     def mae_standard_errors(self) -> dict[str, float]:
@@ -267,8 +268,8 @@ def calibrate(
             if parameter_covariance(carried_from) is None:
                 notes = (
                     "the predictions have no standard errors: the fit they carry "
-                    f"{', '.join(names_carried)} from has no covariance (a parameter on a "
-                    "bound, too few rows or a rank-deficient Jacobian)",
+                    f"{', '.join(names_carried)} from has no covariance (too few rows, a "
+                    "rank-deficient Jacobian or every parameter on a bound)",
                 )
             measured = np.array([d.measured for d in fit_rows])
             carried = Carried(
@@ -286,7 +287,8 @@ def calibrate(
         def predict(values: Mapping[str, float]) -> list[float]:
             return [model.value(d.row, values) for d in predict_rows]
 
-        if notes:  # the carried fit has no covariance: no model runs for none
+        if carried_from is not None and parameter_covariance(carried_from) is None:
+            # the carried fit has no covariance: no model runs for none
             matrix = np.full((len(predict_rows), len(predict_rows)), math.nan)
         else:
             if parameter_covariance(fitted) is not None:
@@ -296,6 +298,16 @@ def calibrate(
             matrix = prediction_covariance(
                 predict, fitted, after, stepped, carried, gradient, ahead(predict_rows)
             )
+            held = [
+                *fitted.on_bound,
+                *(n for n in names_carried if carried_from and n in carried_from.on_bound),
+            ]
+            if held and np.any(np.isfinite(matrix)):
+                notes = (
+                    "the predictions' standard errors are conditional on "
+                    f"{', '.join(held)} held at the bound where the fit ended "
+                    f"{'it' if len(held) == 1 else 'them'}",
+                )
     predicted = rows(predict_rows, matrix)
     alternatives = []
     ahead(predict_rows)(

@@ -77,7 +77,9 @@ class Fit:
     counts that descent's residual evaluations, not the screening's or a discarded one's).
 
     ``standard_errors`` and ``correlation`` are NaN where they cannot be estimated (as many
-    rows as parameters, or a rank-deficient Jacobian)."""
+    rows as parameters, or a rank-deficient Jacobian), and in the line of a parameter that
+    ended on a bound (:attr:`on_bound`): the others' are then conditional on it, held at its
+    bound (:func:`covariance`)."""
 
     names: tuple[str, ...]
     start: tuple[float, ...]
@@ -93,7 +95,9 @@ class Fit:
     steps: tuple[float, ...] = ()
     """The Jacobian's forward-difference step of each parameter."""
     on_bound: tuple[str, ...] = ()
-    """The parameters that ended on a bound (their uncertainty is not meaningful)."""
+    """The parameters that ended on a bound: they have no standard error (the rows push them
+    past it), and the others' errors and correlations are conditional on them, held where
+    they ended."""
     descents: tuple[Descent, ...] = ()
     """Every descent (the kept one among them), in the order they ran: from the start, then
     from the screened points, best first."""
@@ -128,6 +132,7 @@ class Fit:
                 )
             ],
             "correlation": [[json_number(c) for c in line] for line in self.correlation],
+            "on_bound": list(self.on_bound),
             "rows": [row.label() for row in self.rows],
             "residuals": list(self.residuals),
             "rms_residual": self.rms_residual,
@@ -181,7 +186,8 @@ def fit(
     difference with steps of ``relative_step`` of each parameter's value (or of its bound
     interval near zero): the model's peaks are sampled at discrete times and change in steps
     of ~1e-4, which a smaller step would differentiate. Standard errors and correlations come
-    from ``(JᵀJ)⁻¹ s²`` at the optimum; warnings name parameters the data cannot separate, a
+    from ``(JᵀJ)⁻¹ s²`` at the optimum, conditional on the parameters that end on a bound
+    held there (:func:`covariance`); warnings name parameters the data cannot separate, a
     rank-deficient Jacobian and parameters that end on a bound.
 
     With ``screen`` > 0, ``screen`` points of a Halton sequence over the bounds
@@ -267,20 +273,21 @@ def fit(
     x = np.asarray(result.x, dtype=float)
     final = np.asarray(result.fun, dtype=float)
     matrix = jacobian(x)
-    errors, correlation, warnings = covariance(matrix, final, list(names))
-    bounded: list[str] = []
+    span = high - low
+    held = (x - low < 1e-3 * span) | (high - x < 1e-3 * span)
+    bounded = [name for name, on in zip(names, held, strict=True) if on]
+    errors, correlation, warnings = covariance(matrix, final, list(names), bounded)
     for index, name in enumerate(names):
         if errors[index] > abs(x[index]):
             warnings.append(
                 f"{name} is not determined by these rows: its standard error "
                 f"({errors[index]:.3g}) exceeds its value ({x[index]:.4g})"
             )
-        span = high[index] - low[index]
-        if x[index] - low[index] < 1e-3 * span or high[index] - x[index] < 1e-3 * span:
-            bounded.append(name)
+        if held[index]:
             warnings.append(
                 f"{name} ended on a bound ({x[index]:.4g}; bounds {low[index]:g}-{high[index]:g}):"
-                " its uncertainty is not meaningful; the data push it past the bound"
+                " the data push it past the bound; it has no standard error, and the other"
+                " parameters' errors are conditional on it held there"
             )
     if shortfall:
         warnings.append(shortfall)
@@ -345,11 +352,24 @@ def screening_points(low: Array, high: Array, count: int) -> list[Array]:
 
 
 def covariance(
-    jacobian: Array, residuals: Array, names: list[str]
+    jacobian: Array, residuals: Array, names: list[str], held: Sequence[str] = ()
 ) -> tuple[Array, Array, list[str]]:
     """Standard errors and correlation matrix of least-squares parameters from the Jacobian
     ``J`` and residuals at the optimum: ``cov = (JᵀJ)⁻¹ s²``, ``s² = Σr² / (m - n)``; with the
-    identifiability warnings."""
+    identifiability warnings.
+
+    The parameters ``held`` ended on a bound, with the rows pushing them past it: there the
+    optimum is not a stationary point in them, and ``(JᵀJ)⁻¹`` over all the parameters
+    describes a minimum that is not there. They are taken as known at their bound, and the
+    others' covariance is the one conditional on them, ``(J_fᵀJ_f)⁻¹ s²`` over the free
+    columns ``J_f``: the Gauss–Newton curvature in the free variables only, as a
+    bound-constrained method works in the subspace its active bounds leave (Nocedal and
+    Wright, *Numerical Optimization*, 2nd ed., 2006, Section 16.7), and as PEST freezes a
+    parameter at its bound (Doherty, *PEST: Model-Independent Parameter Estimation*, 5th
+    ed., 2010). A held
+    parameter's own error and its correlations are NaN. ``s²`` still divides by ``m - n``,
+    the held ones counted: the rows chose them too, and the fewer degrees of freedom err on
+    the side of the larger variance. Where every parameter is held nothing is estimated."""
     rows, count = jacobian.shape
     warnings: list[str] = []
     nan = np.full(count, np.nan)
@@ -363,24 +383,30 @@ def covariance(
             f"{rows} rows for {count} parameters: no residual variance, no uncertainties"
         )
         return nan, nan_matrix, warnings
-    scaled = jacobian / np.where(norms > 0.0, norms, 1.0)
+    free = [i for i, name in enumerate(names) if name not in held]
+    if not free:
+        return nan, nan_matrix, warnings
+    free_names = [names[i] for i in free]
+    free_norms = norms[free]
+    scaled = jacobian[:, free] / np.where(free_norms > 0.0, free_norms, 1.0)
     singular = np.linalg.svd(scaled, compute_uv=False)
-    if np.any(norms == 0.0) or singular[-1] < RANK_TOLERANCE * singular[0]:
+    if np.any(free_norms == 0.0) or singular[-1] < RANK_TOLERANCE * singular[0]:
         warnings.append(
             "the Jacobian is rank-deficient: the chosen rows cannot determine all of "
-            f"{', '.join(names)} (singular values {', '.join(f'{s:.2g}' for s in singular)})"
+            f"{', '.join(free_names)} (singular values {', '.join(f'{s:.2g}' for s in singular)})"
         )
         return nan, nan_matrix, warnings
     variance = float(residuals @ residuals) / (rows - count)
-    inverse = np.linalg.inv(scaled.T @ scaled) / np.outer(norms, norms)
-    cov = inverse * variance
-    errors = np.sqrt(np.diag(cov))
+    inverse = np.linalg.inv(scaled.T @ scaled) / np.outer(free_norms, free_norms)
+    errors = nan.copy()
+    errors[free] = np.sqrt(np.diag(inverse * variance))
     # The correlation is that of the unit-variance covariance: the same, and defined when the
     # residuals vanish (an exact fit).
     spread = np.sqrt(np.diag(inverse))
-    correlation = inverse / np.outer(spread, spread)
-    for i in range(count):
-        for j in range(i + 1, count):
+    correlation = nan_matrix.copy()
+    correlation[np.ix_(free, free)] = inverse / np.outer(spread, spread)
+    for a, i in enumerate(free):
+        for j in free[a + 1 :]:
             if abs(correlation[i, j]) > CORRELATION_LIMIT:
                 warnings.append(
                     f"the data cannot separate {names[i]} and {names[j]} "

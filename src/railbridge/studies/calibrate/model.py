@@ -252,8 +252,9 @@ COMPUTED_WITH = ("numpy", "scipy", "numba")
 @functools.cache
 def model_revision() -> str:
     """A digest of every file of the installed railbridge package (its code, presets and
-    tables; not its caches) and of the versions of :data:`COMPUTED_WITH`: a stored model
-    run is reused only by the same code, data and numerical libraries."""
+    tables; not its caches: ``__pycache__`` and hidden folders such as a type checker's
+    ``.mypy_cache``) and of the versions of :data:`COMPUTED_WITH`: a stored model run is
+    reused only by the same code, data and numerical libraries."""
     root = Path(railbridge.__file__).resolve().parent
     digest = hashlib.sha256()
     for library in COMPUTED_WITH:
@@ -262,7 +263,8 @@ def model_revision() -> str:
         except metadata.PackageNotFoundError:
             digest.update(f"{library} absent\n".encode())
     for path in sorted(root.rglob("*")):
-        if path.is_file() and "__pycache__" not in path.parts:
+        inside = path.relative_to(root).parts
+        if path.is_file() and not any(p == "__pycache__" or p.startswith(".") for p in inside):
             digest.update(path.relative_to(root).as_posix().encode())
             digest.update(path.read_bytes())
     return digest.hexdigest()[:16]

@@ -18,18 +18,31 @@ from railbridge.studies.calibrate.rows import Array, Prediction, Row
 
 def parameter_covariance(fitted: Fit) -> Array | None:
     """The fitted parameters' covariance ``diag(σ) R diag(σ)`` from their standard errors and
-    correlation, or None where it means nothing: not estimated (NaN), or a parameter ended on
-    a bound."""
+    correlation, conditional on the parameters that ended on a bound (:attr:`Fit.on_bound`),
+    whose lines are zero: held at their bound they move nothing (:func:`covariance
+    <railbridge.studies.calibrate.fitting.covariance>`). None where it means nothing: not
+    estimated (NaN in a free parameter), or every parameter on a bound."""
     errors = np.array(fitted.standard_errors, dtype=float)
     correlation = np.array(fitted.correlation, dtype=float)
+    free = free_parameters(fitted)
     if (
         errors.size == 0
-        or fitted.on_bound
+        or not free
         or len(fitted.steps) != errors.size
-        or not (np.all(np.isfinite(errors)) and np.all(np.isfinite(correlation)))
+        or correlation.shape != (errors.size, errors.size)
     ):
         return None
-    return np.asarray(correlation * np.outer(errors, errors), dtype=float)
+    block = correlation[np.ix_(free, free)] * np.outer(errors[free], errors[free])
+    if not np.all(np.isfinite(block)):
+        return None
+    result = np.zeros((errors.size, errors.size))
+    result[np.ix_(free, free)] = block
+    return result
+
+
+def free_parameters(fitted: Fit) -> list[int]:
+    """The indices of ``fitted``'s parameters that did not end on a bound."""
+    return [i for i, name in enumerate(fitted.names) if name not in fitted.on_bound]
 
 
 def joint_covariance(fits: Sequence[Fit]) -> Array | None:
@@ -50,7 +63,9 @@ def joint_covariance(fits: Sequence[Fit]) -> Array | None:
     (J_kᵀJ_k)⁻¹`` (a variance pooled over the fits would change each fit's reported errors)
     and the whole positive semidefinite. Rows are paired by equality, so measurements that
     differ but share an error (every DLF and DDF is a ratio over the same crawl run) are
-    taken as independent, as each fit's own covariance takes them.
+    taken as independent, as each fit's own covariance takes them. A parameter that ended on
+    a bound is held there, as in the fit's own covariance: ``H_k`` is that of the free
+    columns, and the held parameter's lines are zero.
 
     None where a fit's own covariance means nothing (:func:`parameter_covariance`) or its
     Jacobian is not kept; a fit that holds a row twice cannot be paired by its rows and is
@@ -72,7 +87,10 @@ def joint_covariance(fits: Sequence[Fit]) -> Array | None:
             return None
         deviation = math.sqrt(float(residuals @ residuals) / (residuals.size - len(fitted.names)))
         share = np.zeros((len(fitted.names), len(pool)))
-        share[:, [pool[row] for row in fitted.rows]] = deviation * np.linalg.pinv(jacobian)
+        free = free_parameters(fitted)  # a parameter on its bound is held: no share
+        share[np.ix_(free, [pool[row] for row in fitted.rows])] = deviation * np.linalg.pinv(
+            jacobian[:, free]
+        )
         shares.append(share)
     if not shares:
         return np.zeros((0, 0))
@@ -120,9 +138,13 @@ def prediction_covariance(
     are independent (Murphy and Topel, *J. Bus. Econ. Stat.* 3, 370, 1985, their cross terms
     vanishing).
 
+    A parameter that ended on a bound, in either fit, is held there
+    (:func:`parameter_covariance`): the covariance is conditional on it, and a refit's
+    parameter on a bound does not respond to the carried values.
+
     NaN where it cannot be given: everywhere when a covariance is not estimated (the
-    earlier fit's included) or a parameter ended on a bound, and in a row's line and column
-    when the row or a step of it is not finite. Like the parameters' errors it is
+    earlier fit's included), and in a row's line and column when the row or a step of it is
+    not finite. Like the parameters' errors it is
     linearised at the minimum found and leaves out the scatter of the rows about the
     model."""
     base = np.asarray(evaluate(values), dtype=float)
@@ -151,7 +173,10 @@ def prediction_covariance(
         if not (np.all(np.isfinite(through)) and np.all(np.isfinite(moved))):
             return unknown  # the refit's response to what it carries is not known
         bad |= ~np.all(np.isfinite(direct), axis=1)
-        response = -np.linalg.lstsq(through, moved, rcond=None)[0]
+        # the refit's parameters on a bound stay there: only its free ones respond
+        free = free_parameters(fitted)
+        response = np.zeros((len(fitted.names), len(carried.names)))
+        response[free] = -np.linalg.lstsq(through[:, free], moved, rcond=None)[0]
         terms.append((direct + gradient @ response, earlier[np.ix_(index, index)]))
     return sandwich(terms, bad)
 
