@@ -1111,6 +1111,56 @@ def test_the_joint_covariance_of_fits_that_share_rows() -> None:
         )
 
 
+def test_the_joint_covariance_holds_a_parameter_on_its_bound() -> None:
+    """A fit whose ``damping`` ended on a bound (its errors then the conditional ones of
+    :func:`covariance`) shares nothing of it: its diagonal block is its own conditional
+    covariance, zero in damping's lines (1e-9), and its cross block with another fit is
+    ``s_k s_l h_k E_kl H_lᵀ`` with ``h_k`` the pseudo-inverse of the free column alone,
+    ``chord_ei``'s closed-form ``1/m`` (1e-6: the line's forward differences are exact to
+    rounding)."""
+    from railbridge.studies.calibrate import joint_covariance, parameter_covariance
+    from railbridge.studies.calibrate.fitting import Fit, covariance
+
+    calibrations = _left_out(np.random.default_rng(29), 0.01)
+    fits = [c.fitted for c in calibrations]
+    first = fits[0]
+    assert first.names == ("chord_ei", "damping")
+    errors, correlation, _ = covariance(
+        np.array(first.jacobian), np.array(first.residuals), list(first.names), ("damping",)
+    )
+    held = replace(
+        first,
+        standard_errors=tuple(errors),
+        correlation=tuple(tuple(line) for line in correlation),
+        on_bound=("damping",),
+    )
+    joint = joint_covariance([held, fits[2]])
+    assert joint is not None
+    own = parameter_covariance(held)
+    assert own is not None and own[1, 1] == 0.0
+    np.testing.assert_allclose(joint[0:2, 0:2], own, rtol=1e-9, atol=1e-15)
+
+    def spread(f: Fit) -> float:
+        residuals = np.array(f.residuals)
+        return math.sqrt(float(residuals @ residuals) / (residuals.size - 2))
+
+    measured = np.array([d.measured for d in calibrations[0].fitted_on])
+    column = 1.0 / measured  # d(a/m - 1)/da, the free parameter's column
+    influence = spread(first) * column / float(column @ column)
+    second = calibrations[2]
+    design = (
+        np.array([[1.0, 0.0 if r.quantity == "peak" else SPEED[r]] for r in second.fitted.rows])
+        / np.array([d.measured for d in second.fitted_on])[:, None]
+    )
+    other = spread(second.fitted) * np.linalg.pinv(design)
+    shared = [r for r in first.rows if r in second.fitted.rows]
+    expected = influence[[first.rows.index(r) for r in shared]] @ (
+        other[:, [second.fitted.rows.index(r) for r in shared]].T
+    )
+    np.testing.assert_allclose(joint[0, 2:4], expected, rtol=1e-6)
+    np.testing.assert_array_equal(joint[1, :], 0.0)
+
+
 def test_pooled_errors_match_the_scatter_of_left_out_predictions() -> None:
     """Monte Carlo: 1000 noisy data sets (1 %) of the line, each calibrated leaving one speed
     out three times; the six pooled predictions' covariance, averaged over the data sets,
