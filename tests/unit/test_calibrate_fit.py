@@ -884,8 +884,14 @@ def _two_step_value(row: Row, values: Mapping[str, float]) -> float:
 
 
 def _two_step(
-    rng: np.random.Generator, first_noise: float, second_noise: float
+    rng: np.random.Generator,
+    first_noise: float,
+    second_noise: float,
+    damping_upper: float = 5.0,
+    first_start: Mapping[str, float] | None = None,
 ) -> tuple[Calibration, Calibration]:
+    """The two fits on fresh noise; ``damping_upper`` bounds the damping in both, and the
+    first fit starts at the truth updated with ``first_start``."""
     from types import SimpleNamespace
 
     from railbridge.studies.calibrate import calibrate, defaults
@@ -901,13 +907,17 @@ def _two_step(
             for r in chosen
         ]
 
-    bounds = {"bent_stiffness": (0.1, 5.0), "damping": (0.05, 5.0), "chord_ei": (0.3, 3.0)}
+    bounds = {
+        "bent_stiffness": (0.1, 5.0),
+        "damping": (0.05, damping_upper),
+        "chord_ei": (0.3, 3.0),
+    }
     first = calibrate(
         model,  # type: ignore[arg-type]
         ["bent_stiffness", "damping"],
         rows(FIRST_ROWS, first_noise),
         [],
-        start=truth,
+        start=truth | dict(first_start or {}),
         bounds=bounds,
         check_step=False,
     )
@@ -1258,44 +1268,11 @@ def test_a_carried_parameter_on_a_bound_is_held_there() -> None:
     :func:`test_carried_parameters_give_the_two_step_covariance_in_closed_form` without its
     carried term; linear, so exact to rounding: 1e-6), and the calibration says the errors
     are conditional on damping held at its bound."""
-    from types import SimpleNamespace
-
-    from railbridge.studies.calibrate import calibrate, defaults
-
-    rng = np.random.default_rng(43)
-    truth = defaults() | {"bent_stiffness": 1.0, "damping": 1.0, "chord_ei": 1.0}
-    model = SimpleNamespace(
-        prefetch=_made_one_by_one, value=_two_step_value, options=SimpleNamespace(model="pile")
-    )
-
-    def rows(chosen: list[Row], noise: float) -> list[Measured]:
-        return [
-            Measured(r, _two_step_value(r, truth) * (1 + noise * rng.standard_normal()), np.nan)
-            for r in chosen
-        ]
-
-    bounds = {"bent_stiffness": (0.1, 5.0), "damping": (0.05, 0.9), "chord_ei": (0.3, 3.0)}
-    first = calibrate(
-        model,  # type: ignore[arg-type]
-        ["bent_stiffness", "damping"],
-        rows(FIRST_ROWS, 0.01),
-        [],
-        start=truth | {"damping": 0.5},
-        bounds=bounds,
-        check_step=False,
+    first, second = _two_step(
+        np.random.default_rng(43), 0.01, 0.01, damping_upper=0.9, first_start={"damping": 0.5}
     )
     assert first.fitted.on_bound == ("damping",)
     assert np.isfinite(first.fitted.standard_errors[0])
-    second = calibrate(
-        model,  # type: ignore[arg-type]
-        ["chord_ei"],
-        rows(SECOND_ROWS, 0.01),
-        [Measured(TARGET, 2.0, np.nan)],
-        start=truth | first.fitted.parameters,
-        bounds=bounds,
-        check_step=False,
-        carried_from=first.fitted,
-    )
     measured = np.array([d.measured for d in second.fitted_on])
     jacobian = np.array([U[r] for r in SECOND_ROWS]) / measured
     residuals = np.array(second.fitted.residuals)
